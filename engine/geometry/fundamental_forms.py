@@ -1,0 +1,92 @@
+"""Normals and curvature of a parametric surface from its partial derivatives.
+
+Inputs are derivative tables ``d`` of shape (..., K + 1, L + 1, 3) with ``d[..., k, l]`` =
+d^(k+l) S / du^k dv^l (K, L >= 2 for curvature). Sign convention: the normal is Su x Sv
+normalised; the mean curvature is H = -(E N - 2 F M + G L) / (2 (E G - F^2)), so a sphere whose
+normal points outward has H = +1/R (the droplet convention: H > 0 for a convex liquid surface,
+Laplace pressure 2H). Principal curvatures k1 >= k2, k = H +- sqrt(H^2 - K).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class SurfaceCurvature:
+    """Curvatures at a set of surface points; every attribute has the shape of the query.
+
+    gaussian: K = k1 k2 (1/length^2); mean: H = (k1 + k2) / 2 (1/length), > 0 on a sphere with
+    outward normal; k1 >= k2: principal curvatures (1/length).
+    """
+    gaussian: np.ndarray
+    mean: np.ndarray
+    k1: np.ndarray
+    k2: np.ndarray
+
+    @classmethod
+    def from_mean_gaussian(cls, mean: np.ndarray, gaussian: np.ndarray) -> "SurfaceCurvature":
+        with np.errstate(invalid="ignore"):  # NaN stays NaN (a degenerate point), without a warning
+            root = np.sqrt(np.maximum(mean * mean - gaussian, 0.0))
+            return cls(gaussian=gaussian, mean=mean, k1=mean + root, k2=mean - root)
+
+
+def unit(vectors: np.ndarray) -> np.ndarray:
+    """Normalise along the last axis; zero vectors stay zero instead of becoming NaN."""
+    norm = np.linalg.norm(vectors, axis=-1, keepdims=True)
+    return np.divide(vectors, norm, out=np.zeros_like(vectors), where=norm > 0)
+
+
+def raw_normal(d: np.ndarray) -> np.ndarray:
+    """Su x Sv (not normalised): its length is the area element |Su x Sv|."""
+    return np.cross(d[..., 1, 0, :], d[..., 0, 1, :])
+
+
+def curvature_from_derivatives(d: np.ndarray, normal: np.ndarray) -> SurfaceCurvature:
+    """Gaussian, mean and principal curvatures from first and second fundamental forms."""
+    su, sv = d[..., 1, 0, :], d[..., 0, 1, :]
+    E = np.einsum("...i,...i", su, su)
+    F = np.einsum("...i,...i", su, sv)
+    G = np.einsum("...i,...i", sv, sv)
+    L = np.einsum("...i,...i", d[..., 2, 0, :], normal)
+    M = np.einsum("...i,...i", d[..., 1, 1, :], normal)
+    N = np.einsum("...i,...i", d[..., 0, 2, :], normal)
+    det = E * G - F * F
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gaussian = (L * N - M * M) / det
+        mean = -(E * N - 2.0 * F * M + G * L) / (2.0 * det)
+    return SurfaceCurvature.from_mean_gaussian(mean, gaussian)
+
+
+def tangent_frame(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors spanning the plane perpendicular to each unit normal."""
+    helper = np.where(np.abs(normal[..., :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    e1 = unit(np.cross(normal, helper))
+    return e1, np.cross(normal, e1)
+
+
+def curvature_from_normal_sections(normal: np.ndarray, tangents: np.ndarray,
+                                   second: np.ndarray) -> SurfaceCurvature:
+    """Curvature at a point where the parameterisation degenerates, from curves through it.
+
+    At a collapsed edge (the apex of a polar grid) the fundamental forms are singular, but each
+    iso-curve through the point is regular: its normal curvature kappa_s = C''.n / |C'|^2 in
+    direction C' samples Euler's formula kappa(phi) = a cos^2 + 2 b cos sin + c sin^2. A least-
+    squares fit of (a, b, c) over the sampled directions gives the second fundamental form in an
+    orthonormal tangent frame, hence H = -(a + c) / 2 and K = a c - b^2 (same sign convention).
+
+    normal: (..., 3) unit normals; tangents, second: (..., S, 3) first and second derivatives of
+    S >= 3 curves through each point, in distinct directions.
+    """
+    n = normal[..., None, :]
+    t = tangents - np.einsum("...si,...si->...s", tangents, n)[..., None] * n
+    e1, e2 = tangent_frame(normal)
+    phi = np.arctan2(np.einsum("...si,...i->...s", t, e2), np.einsum("...si,...i->...s", t, e1))
+    kappa = np.einsum("...si,...si->...s", second, n) / np.einsum("...si,...si->...s", t, t)
+    c, s = np.cos(phi), np.sin(phi)
+    design = np.stack([c * c, 2.0 * c * s, s * s], axis=-1)
+    normal_matrix = np.einsum("...sa,...sb->...ab", design, design)
+    rhs = np.einsum("...sa,...s->...a", design, kappa)
+    a, b, cc = np.moveaxis(np.linalg.solve(normal_matrix, rhs[..., None])[..., 0], -1, 0)
+    return SurfaceCurvature.from_mean_gaussian(-(a + cc) / 2.0, a * cc - b * b)

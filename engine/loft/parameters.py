@@ -1,0 +1,46 @@
+"""Parameters of data points for interpolation: chord length (Eq. 9.5), centripetal (Eq. 9.6), uniform.
+
+For a grid of points the parameters of one direction are the average over the rows of that
+direction (A9.3), skipping rows of zero length: the collapsed apex row of a hemisphere grid would
+otherwise divide by zero (NURBS-Python issue #166 is this exact case).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+PARAMETERIZATIONS = ("chord", "centripetal", "uniform")
+
+
+def _steps(points: np.ndarray, kind: str, closed: bool) -> np.ndarray:
+    """Step lengths between consecutive points along axis -2; shape (..., n - 1), or (..., n) if closed."""
+    pts = np.concatenate([points, points[..., :1, :]], axis=-2) if closed else points
+    dist = np.linalg.norm(np.diff(pts, axis=-2), axis=-1)
+    if kind == "centripetal":
+        return np.sqrt(dist)
+    if kind == "uniform":
+        return np.ones_like(dist)
+    return dist
+
+
+def row_parameters(points: np.ndarray, kind: str, closed: bool = False) -> np.ndarray:
+    """Parameters in [0, 1] of the rows points[..., :, :] along axis -2, averaged over the other axes.
+
+    Open rows give n values from 0 to 1; closed rows give n values in [0, 1) (the closing chord from
+    the last point back to the first is the last step). Rows of zero total length are skipped.
+    """
+    steps = _steps(points, kind, closed)
+    steps = steps.reshape(-1, steps.shape[-1])
+    total = steps.sum(axis=1)
+    scale = max(total.max(), 1e-300)
+    keep = total > 1e-13 * scale
+    if not keep.any():
+        raise ValueError("points: every row has zero length, so no parameters can be computed")
+    cum = np.cumsum(steps[keep], axis=1) / total[keep, None]
+    t = np.concatenate([[0.0], cum.mean(axis=0)])
+    if closed:
+        t = t[:-1]
+    else:
+        t[-1] = 1.0
+    if np.any(np.diff(t) <= 0):
+        raise ValueError("points: consecutive data points coincide in every row, so their parameters repeat")
+    return t

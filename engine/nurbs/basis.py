@@ -1,0 +1,147 @@
+"""B-spline basis functions: knot spans, values and derivatives, basis matrices.
+
+Everything here is vectorised over the parameter values: the loops run over the degree
+(a handful of iterations), never over points.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .validation import check_degree, check_order, finite_array
+
+
+def _n_ctrl(degree: int, knots: np.ndarray) -> int:
+    n = knots.size - degree - 1
+    if n < degree + 1:
+        raise ValueError(
+            f"knots: {knots.size} values give {n} control points for degree {degree}; "
+            f"at least degree + 1 = {degree + 1} are needed (len(knots) >= 2 * degree + 2)")
+    return n
+
+
+def find_span(degree: int, knots, u) -> np.ndarray:
+    """Knot span index of each parameter (The NURBS Book A2.1, vectorised).
+
+    Returns ``s`` with ``knots[s] <= u < knots[s + 1]`` and ``degree <= s <= n - 1`` for n control
+    points. ``u`` equal to the end of the domain maps to the last non-empty span, so that the
+    curve's end point is reached. Parameters outside the domain [U[p], U[n]] raise ValueError.
+    """
+    p = check_degree(degree, minimum=0)
+    U = finite_array(knots, "knots", ndim=1)
+    n = _n_ctrl(p, U)
+    u = finite_array(u, "u")
+    lo, hi = U[p], U[n]
+    tol = 1e-12 * max(1.0, abs(lo), abs(hi))
+    if u.size and (u.min() < lo - tol or u.max() > hi + tol):
+        raise ValueError(f"u must lie in the knot domain [{lo}, {hi}], got values in [{u.min()}, {u.max()}]")
+    return _find_span(p, U, n, u)
+
+
+def _find_span(p: int, U: np.ndarray, n: int, u: np.ndarray) -> np.ndarray:
+    span = np.searchsorted(U, u, side="right") - 1
+    last = n - 1
+    while U[last] >= U[last + 1]:  # last non-empty span (skips repeated end knots)
+        last -= 1
+    return np.clip(span, p, last)
+
+
+def basis_functions(degree: int, knots, u, order: int = 0) -> np.ndarray:
+    """Non-zero basis functions and their derivatives (A2.2, A2.3), shape ``(..., order + 1, degree + 1)``.
+
+    Entry ``[..., k, j]`` is the k-th derivative of N_{s - p + j, p} at u, with s the span from
+    :func:`find_span`. Derivatives above the degree are zero.
+    """
+    p = check_degree(degree, minimum=0)
+    order = check_order(order)
+    U = finite_array(knots, "knots", ndim=1)
+    span = find_span(p, U, u)
+    u = np.asarray(u, dtype=float)
+    return _ders_basis(p, U, span.ravel(), np.clip(u.ravel(), U[p], U[-p - 1]), order).reshape(
+        u.shape + (order + 1, p + 1))
+
+
+def _ders_basis(p: int, U: np.ndarray, span: np.ndarray, u: np.ndarray, order: int) -> np.ndarray:
+    """A2.3 DersBasisFuns for arrays ``span``, ``u`` of shape (N,): returns (N, order + 1, p + 1)."""
+    N = u.size
+    ndu = np.zeros((N, p + 1, p + 1))
+    ndu[:, 0, 0] = 1.0
+    left = np.zeros((N, p + 1))
+    right = np.zeros((N, p + 1))
+    for j in range(1, p + 1):
+        left[:, j] = u - U[span + 1 - j]
+        right[:, j] = U[span + j] - u
+        saved = np.zeros(N)
+        for r in range(j):
+            ndu[:, j, r] = right[:, r + 1] + left[:, j - r]  # lower triangle: knot differences
+            temp = ndu[:, r, j - 1] / ndu[:, j, r]
+            ndu[:, r, j] = saved + right[:, r + 1] * temp
+            saved = left[:, j - r] * temp
+        ndu[:, j, j] = saved
+    ders = np.zeros((N, order + 1, p + 1))
+    ders[:, 0, :] = ndu[:, :, p]
+    if order == 0:
+        return ders
+    for r in range(p + 1):
+        a = np.zeros((2, N, order + 1))
+        a[0, :, 0] = 1.0
+        s1, s2 = 0, 1
+        for k in range(1, min(order, p) + 1):
+            d = np.zeros(N)
+            rk, pk = r - k, p - k
+            if r >= k:
+                a[s2, :, 0] = _safe_div(a[s1, :, 0], ndu[:, pk + 1, rk])
+                d = a[s2, :, 0] * ndu[:, rk, pk]
+            j1 = 1 if rk >= -1 else -rk
+            j2 = k - 1 if r - 1 <= pk else p - r
+            for j in range(j1, j2 + 1):
+                a[s2, :, j] = _safe_div(a[s1, :, j] - a[s1, :, j - 1], ndu[:, pk + 1, rk + j])
+                d = d + a[s2, :, j] * ndu[:, rk + j, pk]
+            if r <= pk:
+                a[s2, :, k] = _safe_div(-a[s1, :, k - 1], ndu[:, pk + 1, r])
+                d = d + a[s2, :, k] * ndu[:, r, pk]
+            ders[:, k, r] = d
+            s1, s2 = s2, s1
+    factor = float(p)
+    for k in range(1, min(order, p) + 1):
+        ders[:, k, :] *= factor
+        factor *= p - k
+    return ders
+
+
+def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    """Division with the B-spline convention 0/0 = 0 (repeated knots give zero-length spans)."""
+    out = np.zeros_like(num)
+    np.divide(num, den, out=out, where=den != 0)
+    return out
+
+
+def basis_matrices(degree: int, knots, u, order: int = 0, fold: int | None = None,
+                   sparse: bool = False):
+    """Basis matrices B_k[i, j] = d^k N_j / du^k (u_i) for k = 0..order.
+
+    Returns an array of shape (order + 1, len(u), n) (or a list of CSR matrices with
+    ``sparse=True``). ``fold`` = number of distinct control points of a periodic basis whose
+    control polygon is wrapped (the last ``degree`` control points repeat the first ones): the
+    wrapped columns are added onto the columns they repeat, giving an (len(u), fold) matrix.
+    Tensor-grid evaluation is then ``B_u @ P @ B_v.T``: two small dense products.
+    """
+    p = check_degree(degree, minimum=0)
+    U = finite_array(knots, "knots", ndim=1)
+    n = _n_ctrl(p, U)
+    u = np.atleast_1d(np.asarray(u, dtype=float)).ravel()
+    span = find_span(p, U, u)
+    vals = _ders_basis(p, U, span, np.clip(u, U[p], U[n]), order)
+    cols = span[:, None] - p + np.arange(p + 1)
+    width = n
+    if fold is not None:
+        cols = cols % fold
+        width = fold
+    rows = np.broadcast_to(np.arange(u.size)[:, None], cols.shape)
+    if sparse:
+        return [sp.csr_matrix((vals[:, k].ravel(), (rows.ravel(), cols.ravel())), shape=(u.size, width))
+                for k in range(order + 1)]
+    out = np.zeros((order + 1, u.size, width))
+    for k in range(order + 1):
+        np.add.at(out[k], (rows, cols), vals[:, k])
+    return out
