@@ -1,0 +1,149 @@
+"""What a droplet looks like in numbers: exact quadratures and samples on its NURBS surface.
+
+Everything is computed on the lofted surface itself, never on a mesh: volume and areas by
+Gauss-Legendre rules that are exact for the volume, the contact angle from the surface normal
+along the contact line (theta = angle between the outward normal and +z, so 90 degrees for a
+hemisphere), the mean curvature from the fundamental forms, and the Young-Laplace residual
+2H + G z - p with p the area-weighted mean of 2H + G z (the pressure).
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from ..nurbs.surface import NurbsSurface
+from .energy import EnergyModel
+from .model import Droplet
+
+_LINE_SAMPLES_PER_SPAN = 8
+
+
+@dataclass
+class Diagnostics:
+    """Numbers of one droplet state. Lengths in the grid's unit, angles in degrees.
+
+    Stats are dicts: base_radius and contact_angle_deg {mean, min, max} along the contact line
+    (arc-length weighted mean); mean_curvature {mean, cv} with cv = std(H) / mean(H) area
+    weighted; young_laplace {pressure, rms, max}, the residual relative to |pressure|.
+    """
+    volume: float
+    target_volume: float
+    volume_rel_error: float
+    area_lv: float
+    area_sl: float
+    energy: float
+    wetting_energy: float
+    gravity_energy: float
+    apex_height: float
+    base_radius: dict
+    contact_angle_deg: dict
+    mean_curvature: dict
+    young_laplace: dict
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def _stats(values: np.ndarray, weights: np.ndarray) -> dict:
+    mean = float(np.sum(values * weights) / np.sum(weights))
+    return {"mean": mean, "min": float(values.min()), "max": float(values.max())}
+
+
+def contact_line_samples(droplet: Droplet, per_span: int = _LINE_SAMPLES_PER_SPAN):
+    """Parameters (u, v) and arc-length weights of points spread along the whole contact line."""
+    s = droplet.surface
+    (u0, u1), (v0, v1) = s.domain_u, s.domain_v
+
+    def along(knots, lo, hi):
+        breaks = np.unique(knots[(knots >= lo) & (knots <= hi)])
+        t = (np.arange(per_span) + 0.5) / per_span
+        return (breaks[:-1, None] + np.diff(breaks)[:, None] * t).ravel()
+
+    if droplet.layout == "polar":
+        v = along(s.knots_v, v0, v1)
+        return np.full_like(v, u1), v
+    u = along(s.knots_u, u0, u1)
+    v = along(s.knots_v, v0, v1)
+    return (np.concatenate([u, np.full_like(v, u1), u[::-1], np.full_like(v, u0)]),
+            np.concatenate([np.full_like(u, v0), v, np.full_like(u, v1), v[::-1]]))
+
+
+def contact_angles(surface: NurbsSurface, layout: str, v_or_samples) -> np.ndarray:
+    """Contact angles (radians) at contact-line points: polar layout takes v values on u = 1,
+    the square layout a (u, v) pair of arrays on its boundary."""
+    if layout == "polar":
+        v = np.asarray(v_or_samples)
+        n = surface.normal(np.full_like(v, surface.domain_u[1]), v)
+    else:
+        u, v = v_or_samples
+        n = surface.normal(u, v)
+    return np.arctan2(np.hypot(n[..., 0], n[..., 1]), n[..., 2])
+
+
+def _apex_height(surface: NurbsSurface) -> float:
+    """Highest z of the surface: best point of a fine grid, polished by Newton on grad z = 0."""
+    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
+    nu, nv = surface.control_points.shape[:2]
+    u = np.linspace(u0, u1, 4 * nu + 1)
+    v = np.linspace(v0, v1, 4 * nv + 1)
+    z = surface.evaluate_grid(u, v)[..., 2]
+    i, j = np.unravel_index(np.argmax(z), z.shape)
+    best = z[i, j]
+    if i == 0 and "u0" in surface.collapsed_edges:
+        return float(best)
+    x = np.array([u[i], v[j]])
+    for _ in range(8):
+        d = surface.derivatives(x[0], x[1], 2)[..., 2]
+        grad, hess = np.array([d[1, 0], d[0, 1]]), np.array([[d[2, 0], d[1, 1]], [d[1, 1], d[0, 2]]])
+        if np.linalg.det(hess) <= 0 or not np.all(np.linalg.eigvalsh(hess) < 0):
+            break
+        x = x - np.linalg.solve(hess, grad)
+        if not (u0 <= x[0] <= u1 and v0 <= x[1] <= v1):
+            break
+        best = max(best, float(surface.evaluate(x[0], x[1])[2]))
+    return float(best)
+
+
+def diagnose(droplet: Droplet) -> Diagnostics:
+    """All diagnostics of a droplet state (exact quadratures on its NURBS)."""
+    surface = droplet.surface
+    physics = droplet.physics
+    model = EnergyModel(droplet)
+    P = droplet.lofter.control_points(droplet.points)
+    ev = model.evaluate(P, physics, gradient=False)
+    target = physics.volume
+    # contact line: base centroid (Green), radii and angles at samples
+    C, T, w = model.boundary.sample(P)
+    area = 0.5 * np.sum(w * (C[:, 0] * T[:, 1] - C[:, 1] * T[:, 0]))
+    cx = np.sum(w * 0.5 * C[:, 0] ** 2 * T[:, 1]) / area
+    cy = -np.sum(w * 0.5 * C[:, 1] ** 2 * T[:, 0]) / area
+    su, sv = contact_line_samples(droplet)
+    line = surface.derivatives(su, sv, 1)
+    pts = line[:, 0, 0]
+    tangent = line[:, 0, 1] if droplet.layout == "polar" else np.where(
+        (np.isclose(su, surface.domain_u[0]) | np.isclose(su, surface.domain_u[1]))[:, None],
+        line[:, 0, 1], line[:, 1, 0])
+    ds = np.linalg.norm(tangent, axis=1)
+    radius = np.hypot(pts[:, 0] - cx, pts[:, 1] - cy)
+    samples = sv if droplet.layout == "polar" else (su, sv)
+    angles = np.degrees(contact_angles(surface, droplet.layout, samples))
+    # curvature over the surface, area weighted on the exact quadrature grid
+    curv = surface.curvature_grid(model.nodes_u, model.nodes_v)
+    d = surface.derivatives_grid(model.nodes_u, model.nodes_v, 1)
+    dA = np.linalg.norm(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]), axis=-1) * model.W.T
+    H = curv.mean
+    H_mean = float(np.sum(H * dA) / np.sum(dA))
+    H_std = float(np.sqrt(np.sum((H - H_mean) ** 2 * dA) / np.sum(dA)))
+    z = d[..., 0, 0, 2]
+    lap = 2.0 * H + physics.gravity * z
+    pressure = float(np.sum(lap * dA) / np.sum(dA))
+    resid = (lap - pressure) / max(abs(pressure), 1e-300)
+    return Diagnostics(
+        volume=ev.volume, target_volume=target, volume_rel_error=(ev.volume - target) / target,
+        area_lv=ev.area, area_sl=ev.base_area, energy=ev.energy, wetting_energy=ev.wetting_term,
+        gravity_energy=ev.gravity_term, apex_height=_apex_height(surface),
+        base_radius=_stats(radius, ds), contact_angle_deg=_stats(angles, ds),
+        mean_curvature={"mean": H_mean, "cv": H_std / abs(H_mean) if H_mean else float("inf")},
+        young_laplace={"pressure": pressure, "rms": float(np.sqrt(np.sum(resid ** 2 * dA) / np.sum(dA))),
+                       "max": float(np.abs(resid).max())})

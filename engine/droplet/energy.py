@@ -1,0 +1,274 @@
+"""The droplet's energy, volume and their exact gradients with respect to the control points.
+
+E = A_lv - integral over the base of cos(theta_Y) dA + G * integral(z dV), all by Gauss-Legendre
+per knot span on the NURBS itself (no mesh):
+
+- A_lv = integral |Su x Sv| du dv;
+- V = integral z (x_u y_v - x_v y_u) du dv (divergence theorem; the base z = 0 adds nothing), a
+  cubic polynomial of the control points, exact with ceil(3p / 2) points per span;
+- G * integral(z dV) = G * integral (z^2 / 2)(x_u y_v - x_v y_u) du dv, likewise;
+- the wetting term from the contact line C: -cos(theta_Y) A_sl with A_sl = 1/2 closed integral of
+  (x y' - y x'), or, for a Young angle that varies over the substrate, the base integral of
+  cos(theta_Y) taken radially from the base centre, whose gradient is the boundary integral
+  -closed integral of cos(theta_Y(C)) N_l (y', -x') dv.
+
+Control points are the distinct ones, shape (nu, nv, 3) (a periodic direction is folded), so
+the gradients are exact derivatives of exactly the numbers reported. Fields on the quadrature
+grid use the layout (Qu, 3, Qv) so that every product is one BLAS call.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..nurbs.basis import basis_matrices
+from ..nurbs.quadrature import span_rule
+from .model import Droplet, Physics
+
+_RADIAL_POINTS = 24  # Gauss-Legendre points from the base centre to the contact line
+
+
+def volume_points_per_span(degree: int) -> int:
+    """Points per span that integrate the volume integrand (degree 3p - 1) exactly."""
+    return -(-3 * degree // 2)
+
+
+@dataclass
+class Fields:
+    """Surface S, Su and Sv at the quadrature nodes, each (Qv, 3, Qu): node (u_i, v_j) at [j, :, i].
+
+    They are linear in the control points, so the fields of P + t D are ``a.plus(b, t)``: a line
+    search needs no new products.
+    """
+    S: np.ndarray
+    Su: np.ndarray
+    Sv: np.ndarray
+
+    def plus(self, other: "Fields", t: float) -> "Fields":
+        return Fields(self.S + t * other.S, self.Su + t * other.Su, self.Sv + t * other.Sv)
+
+
+@dataclass
+class Evaluation:
+    """Energy terms at one set of control points, with gradients (nu, nv, 3) when requested."""
+    area: float
+    volume: float
+    gravity_term: float
+    wetting_term: float
+    base_area: float
+    grad_energy: np.ndarray | None = None
+    grad_volume: np.ndarray | None = None
+
+    @property
+    def energy(self) -> float:
+        return self.area + self.wetting_term + self.gravity_term
+
+
+class _Boundary:
+    """The contact line as pieces of iso-curves of the surface, oriented counter-clockwise."""
+
+    def __init__(self, droplet: Droplet, points_per_span: int):
+        lofter = droplet.lofter
+        nu, nv = droplet.shape
+        p = droplet.degree
+        self.pieces = []
+        if droplet.layout == "polar":
+            x, w = span_rule(lofter.knots_v, p, points_per_span)
+            B = basis_matrices(p, lofter.knots_v, x, 1, fold=nv)
+            self.pieces.append((np.ravel_multi_index((np.full(nv, nu - 1), np.arange(nv)), (nu, nv)), B, w))
+        else:
+            xu, wu = span_rule(lofter.knots_u, p, points_per_span)
+            xv, wv = span_rule(lofter.knots_v, p, points_per_span)
+            Bu = basis_matrices(p, lofter.knots_u, xu, 1)
+            Bv = basis_matrices(p, lofter.knots_v, xv, 1)
+            i, j = np.arange(nu), np.arange(nv)
+            flat = lambda a, b: np.ravel_multi_index((a, b), (nu, nv))
+            # counter-clockwise seen from +z: v = 0 (u up), u = 1 (v up), v = 1 (u down), u = 0 (v down)
+            self.pieces += [(flat(i, np.zeros_like(i)), Bu, wu), (flat(np.full_like(j, nu - 1), j), Bv, wv),
+                            (flat(i, np.full_like(i, nv - 1)), Bu, -wu), (flat(np.zeros_like(j), j), Bv, -wv)]
+
+    def curves(self, P: np.ndarray):
+        flat = P.reshape(-1, 3)
+        for index, B, w in self.pieces:
+            ctrl = flat[index]
+            yield index, B, w, B[0] @ ctrl, B[1] @ ctrl
+
+    def sample(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Nodes C, tangents C' (per unit parameter, sign-corrected) and weights along the whole line."""
+        Cs, Ts, Ws = [], [], []
+        for _, _, w, C, T in self.curves(P):
+            Cs.append(C)
+            Ts.append(T * np.sign(w)[:, None])
+            Ws.append(np.abs(w))
+        return np.concatenate(Cs), np.concatenate(Ts), np.concatenate(Ws)
+
+
+class EnergyModel:
+    """Energy, volume and gradients of droplets sharing one lofting (layout, knots, grid shape).
+
+    ``points_per_span`` defaults to the count that makes the volume exact.
+    """
+
+    def __init__(self, droplet: Droplet, points_per_span: int | None = None):
+        lofter = droplet.lofter
+        p = droplet.degree
+        self.layout = droplet.layout
+        self.shape = droplet.shape
+        ng = volume_points_per_span(p) if points_per_span is None else int(points_per_span)
+        nu, nv = self.shape
+        xu, self.wu = span_rule(lofter.knots_u, p, ng)
+        xv, self.wv = span_rule(lofter.knots_v, p, ng)
+        fold_v = nv if lofter.periodic_v else None
+        self.Bu0, self.Bu1 = basis_matrices(p, lofter.knots_u, xu, 1, sparse=True)  # (Qu, nu)
+        self.Bv0, self.Bv1 = basis_matrices(p, lofter.knots_v, xv, 1, fold=fold_v, sparse=True)  # (Qv, nv)
+        self.Bu0T, self.Bu1T = self.Bu0.T.tocsr(), self.Bu1.T.tocsr()
+        self.Bv0T, self.Bv1T = self.Bv0.T.tocsr(), self.Bv1.T.tocsr()
+        self.nodes_u, self.nodes_v = xu, xv
+        self.W = self.wv[:, None] * self.wu[None, :]  # (Qv, Qu): node (u_i, v_j) at [j, i]
+        self.boundary = _Boundary(droplet, ng)
+
+    # ------------------------------------------------------------------ forward
+    def fields(self, P: np.ndarray) -> Fields:
+        """S, Su, Sv at the nodes from control points (nu, nv, 3): banded sparse products only."""
+        nu, nv = self.shape
+        flat = np.ascontiguousarray(P).reshape(nu, nv * 3)
+        out = []
+        for Bu in (self.Bu0, self.Bu1):
+            T = (Bu @ flat).reshape(-1, nv, 3).transpose(1, 2, 0).reshape(nv, -1)  # (nv, 3 Qu)
+            out.append(T)
+        Qu = self.nodes_u.size
+        S = (self.Bv0 @ out[0]).reshape(-1, 3, Qu)
+        Sv = (self.Bv1 @ out[0]).reshape(-1, 3, Qu)
+        Su = (self.Bv0 @ out[1]).reshape(-1, 3, Qu)
+        return Fields(S=S, Su=Su, Sv=Sv)
+
+    def _backprop(self, gS: np.ndarray, gSu: np.ndarray, gSv: np.ndarray) -> np.ndarray:
+        """dF/dP from dF/dS, dF/dSu, dF/dSv at the nodes (weights included), each (Qv, 3k, Qu).
+
+        k functionals at once (the energy and the volume share every product): returns (k, nu, nv, 3).
+        """
+        nu, nv = self.shape
+        Qv, Qu = self.W.shape
+        k = gS.shape[1] // 3
+        V0 = self.Bv0T @ gS.reshape(Qv, -1) + self.Bv1T @ gSv.reshape(Qv, -1)  # (nv, 3k Qu)
+        V1 = self.Bv0T @ gSu.reshape(Qv, -1)
+        to_u = lambda V: V.reshape(nv, 3 * k, Qu).transpose(2, 0, 1).reshape(Qu, nv * 3 * k)
+        out = self.Bu0T @ to_u(V0) + self.Bu1T @ to_u(V1)  # (nu, nv * k * 3)
+        return out.reshape(nu, nv, k, 3).transpose(2, 0, 1, 3)
+
+    def evaluate(self, P: np.ndarray, physics: Physics, gradient: bool = True,
+                 fields: Fields | None = None) -> Evaluation:
+        """Energy terms at control points P (nu, nv, 3); gradients too unless ``gradient=False``.
+
+        ``fields`` may pass the precomputed fields of P (the line search's linear combinations).
+        """
+        f = self.fields(P) if fields is None else fields
+        W = self.W
+        (xu, yu, zu), (xv, yv, zv) = f.Su.transpose(1, 0, 2), f.Sv.transpose(1, 0, 2)
+        nx, ny, J = yu * zv - zu * yv, zu * xv - xu * zv, xu * yv - xv * yu  # Su x Sv; J = its z
+        dA = np.sqrt(nx * nx + ny * ny + J * J)
+        z = f.S[:, 2]
+        zJW = z * J * W
+        area = float(np.sum(W * dA))
+        volume = float(np.sum(zJW))
+        G = physics.gravity
+        gravity_term = 0.5 * G * float(np.sum(z * zJW))
+        wetting, base_area, g_wet = self._wetting(P, physics, gradient)
+        out = Evaluation(area, volume, gravity_term, wetting, base_area)
+        if not gradient:
+            return out
+        inv = W / np.where(dA > 0, dA, 1.0)
+        mx, my, mz = nx * inv, ny * inv, J * inv  # W * unit normal
+        zW = z * W
+        half = 0.5 * G * z * zW
+        zero = np.zeros_like(z)
+        # components: energy (x, y, z) then volume (x, y, z)
+        # dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0); d|n|/dSu = Sv x n, d|n|/dSv = n x Su
+        gS = np.stack([zero, zero, G * J * zW, zero, zero, J * W], axis=1)
+        gSu = np.stack([yv * mz - zv * my + yv * half, zv * mx - xv * mz - xv * half, xv * my - yv * mx,
+                        yv * zW, -xv * zW, zero], axis=1)
+        gSv = np.stack([my * zu - mz * yu - yu * half, mz * xu - mx * zu + xu * half, mx * yu - my * xu,
+                        -yu * zW, xu * zW, zero], axis=1)
+        grads = self._backprop(gS, gSu, gSv)
+        out.grad_energy = grads[0] + g_wet
+        out.grad_volume = grads[1]
+        return out
+
+    def _wetting(self, P: np.ndarray, physics: Physics, gradient: bool):
+        """Wetting energy -integral(cos theta_Y dA) over the base, base area, and its gradient."""
+        grad = np.zeros(P.shape) if gradient else None
+        base_area = 0.0
+        flux = 0.0  # integral of cos(theta_Y) over the base when theta_Y varies
+        field = physics.young_angle_field is not None
+        if field:
+            flux = self._base_integral(P, physics)
+        for index, B, w, C, T in self.boundary.curves(P):
+            base_area += 0.5 * float(np.sum(w * (C[:, 0] * T[:, 1] - C[:, 1] * T[:, 0])))
+            if gradient:
+                f = physics.cos_young(C[:, 0], C[:, 1])
+                # d/dP_l of -integral over the base of f = -closed integral f N_l (y', -x') dv
+                normal_flux = np.stack([T[:, 1], -T[:, 0], np.zeros(len(C))], axis=1)
+                g = -(B[0].T @ ((w * f)[:, None] * normal_flux))
+                np.add.at(grad.reshape(-1, 3), index, g)
+        if not field:
+            flux = float(physics.cos_young(np.zeros(1), np.zeros(1))[0]) * base_area
+        return -flux, base_area, grad
+
+    def _base_integral(self, P: np.ndarray, physics: Physics) -> float:
+        """integral over the base of cos(theta_Y(x, y)), radially from the base centre c.
+
+        With B(t, s) = c + t (C(s) - c): dA = t ((C - c) x C')_z dt ds, exact for a star-shaped base.
+        """
+        C, T, w = self.boundary.sample(P)
+        c = C[:, :2].mean(axis=0)
+        t, wt = np.polynomial.legendre.leggauss(_RADIAL_POINTS)
+        t, wt = 0.5 * (t + 1.0), 0.5 * wt
+        R = C[:, :2] - c
+        jac = R[:, 0] * T[:, 1] - R[:, 1] * T[:, 0]
+        X = c[0] + t[:, None] * R[None, :, 0]
+        Y = c[1] + t[:, None] * R[None, :, 1]
+        f = physics.cos_young(X, Y)
+        return float(np.sum((wt * t)[:, None] * f * (w * jac)[None, :]))
+
+    # ------------------------------------------------------------------ volume along a direction
+    def volume_cubic(self, P: np.ndarray, D: np.ndarray) -> np.ndarray:
+        """Coefficients c0..c3 with V(P + t D) = c0 + c1 t + c2 t^2 + c3 t^3 (V is cubic in P)."""
+        return self.volume_cubic_fields(self.fields(P), self.fields(D))
+
+    def volume_cubic_fields(self, a: Fields, b: Fields) -> np.ndarray:
+        """The same from the fields a of P and b of D."""
+        z0, z1 = a.S[:, 2], b.S[:, 2]  # (Qv, Qu)
+        # J(t) = (x_u + t dx_u)(y_v + t dy_v) - (x_v + t dx_v)(y_u + t dy_u) = j0 + j1 t + j2 t^2
+        j0 = a.Su[:, 0] * a.Sv[:, 1] - a.Sv[:, 0] * a.Su[:, 1]
+        j1 = (a.Su[:, 0] * b.Sv[:, 1] + b.Su[:, 0] * a.Sv[:, 1]
+              - a.Sv[:, 0] * b.Su[:, 1] - b.Sv[:, 0] * a.Su[:, 1])
+        j2 = b.Su[:, 0] * b.Sv[:, 1] - b.Sv[:, 0] * b.Su[:, 1]
+        W = self.W
+        return np.array([np.sum(W * z0 * j0), np.sum(W * (z0 * j1 + z1 * j0)),
+                         np.sum(W * (z0 * j2 + z1 * j1)), np.sum(W * z1 * j2)])
+
+
+def solve_cubic_nearest(coeffs: np.ndarray, target: float) -> float:
+    """The real root t of c0 + c1 t + c2 t^2 + c3 t^3 = target closest to 0 (NaN if none)."""
+    c = np.array(coeffs, dtype=float)
+    c[0] -= target
+    scale = np.abs(c).max()
+    if scale == 0:
+        return 0.0
+    c /= scale
+    while len(c) > 1 and abs(c[-1]) < 1e-14:
+        c = c[:-1]
+    if len(c) == 1:
+        return np.nan
+    roots = np.roots(c[::-1])
+    real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(1.0, np.abs(roots.real))].real
+    if real.size == 0:
+        return np.nan
+    t = real[np.argmin(np.abs(real))]
+    for _ in range(2):  # polish in the original scaling
+        f = np.polyval(c[::-1], t)
+        df = np.polyval(np.polyder(c[::-1]), t)
+        if df != 0:
+            t -= f / df
+    return float(t)

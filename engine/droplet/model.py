@@ -1,0 +1,162 @@
+"""The droplet: a grid of data points lofted into a NURBS surface, plus its physical state.
+
+The data points are the report's P[i][j][k] (here an (m, n, 3) array); the surface is their
+interpolant with frozen parameters and knots (``engine.loft.Lofter``), so a perturbed or relaxed
+grid is re-lofted with two sets of triangular solves. Two layouts:
+
+- ``polar``: row 0 is the apex (collapsed), the last row the contact line on z = 0, the azimuth
+  periodic. The droplet of choice: any spherical cap, also above 90 degrees.
+- ``square``: the report's dome over a square; the contact line is the grid's boundary.
+
+Physics (surface tension gamma = 1): E = A_lv - cos(theta_Y) A_sl + G * integral(z dV) at fixed
+volume V. ``young_angle`` is in degrees; ``young_angle_field(x, y)`` (degrees, vectorised) may
+replace it for patterned substrates. ``gravity`` is G = rho g / gamma in 1/length^2.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Callable
+
+import numpy as np
+
+from ..grids import DEFAULT_CLUSTERING
+from ..loft import Lofter
+from ..nurbs.surface import NurbsSurface
+from ..nurbs.validation import check_choice, check_degree, finite_array
+
+LAYOUTS = ("polar", "square")
+CONTACT_LINES = ("pinned", "free")
+YOUNG_ANGLE_RANGE = (1.0, 179.0)
+GRAVITY_RANGE = (-100.0, 100.0)
+
+
+@dataclass(frozen=True)
+class Physics:
+    """Physical state of a droplet (lengths in the grid's unit, angles in degrees)."""
+    volume: float
+    contact_line: str = "pinned"
+    young_angle: float = 90.0
+    gravity: float = 0.0
+    young_angle_field: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+
+    def __post_init__(self):
+        check_choice(self.contact_line, "contact_line", CONTACT_LINES)
+        if not np.isfinite(self.volume) or self.volume <= 0:
+            raise ValueError(f"volume must be a finite number > 0, got {self.volume}")
+        lo, hi = YOUNG_ANGLE_RANGE
+        if not np.isfinite(self.young_angle) or not lo <= self.young_angle <= hi:
+            raise ValueError(f"young_angle must lie in [{lo}, {hi}] degrees, got {self.young_angle}")
+        glo, ghi = GRAVITY_RANGE
+        if not np.isfinite(self.gravity) or not glo <= self.gravity <= ghi:
+            raise ValueError(f"gravity must lie in [{glo}, {ghi}] (G = rho g / gamma, 1/length^2), got {self.gravity}")
+        if self.young_angle_field is not None and not callable(self.young_angle_field):
+            raise ValueError("young_angle_field must be a function (x, y) -> Young angle in degrees")
+
+    @property
+    def pinned(self) -> bool:
+        return self.contact_line == "pinned"
+
+    def cos_young(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """cos(theta_Y) at substrate points (x, y)."""
+        if self.young_angle_field is None:
+            return np.full(np.shape(x), np.cos(np.radians(self.young_angle)))
+        deg = np.asarray(self.young_angle_field(x, y), dtype=float)
+        lo, hi = YOUNG_ANGLE_RANGE
+        if not np.all(np.isfinite(deg)) or deg.min() < lo or deg.max() > hi:
+            raise ValueError(f"young_angle_field must return angles in [{lo}, {hi}] degrees")
+        return np.cos(np.radians(np.broadcast_to(deg, np.shape(x))))
+
+    def with_(self, **changes) -> "Physics":
+        return replace(self, **changes)
+
+
+class Droplet:
+    """Data points (m, n, 3), their frozen lofting, and the physics. Immutable: operations return new droplets.
+
+    ``points[i, j]`` sits at parameters (params_u[i], params_v[j]); ``surface`` is the lofted
+    NurbsSurface (cached). Masks over the grid say which points are the apex and the contact line.
+    """
+
+    def __init__(self, points, layout: str, degree: int, physics: Physics, lofter: Lofter | None = None,
+                 clustering: float = DEFAULT_CLUSTERING):
+        self.layout = check_choice(layout, "layout", LAYOUTS)
+        if not 0.0 <= clustering < 1.0:
+            raise ValueError(f"clustering must lie in [0, 1), got {clustering}")
+        self.clustering = float(clustering)
+        pts = finite_array(points, "points", ndim=3, last=3).copy()
+        m, n = pts.shape[:2]
+        self.degree = check_degree(degree, "degree")
+        if self.degree > min(m, n) - 1:
+            raise ValueError(f"degree must be between 1 and {min(m, n) - 1} for a {m} x {n} grid, got {degree}")
+        if self.layout == "polar":
+            pts[0] = pts[0].mean(axis=0)  # one apex, exactly collapsed
+        pts[self.contact_mask_for(m, n), 2] = 0.0  # contact line exactly on the substrate
+        pts.setflags(write=False)
+        self.points = pts
+        self.physics = physics
+        if lofter is None:
+            lofter = Lofter.from_points(pts, self.degree, self.degree, "chord",
+                                        periodic_v=self.layout == "polar")
+        elif lofter.shape != (m, n):
+            raise ValueError(f"lofter is for {lofter.shape} grids, points are {m} x {n}")
+        self.lofter = lofter
+        self._surface: NurbsSurface | None = None
+
+    # ------------------------------------------------------------ grid structure
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.points.shape[:2]
+
+    def contact_mask_for(self, m: int, n: int) -> np.ndarray:
+        mask = np.zeros((m, n), dtype=bool)
+        if self.layout == "polar":
+            mask[-1] = True
+        else:
+            mask[0] = mask[-1] = True
+            mask[:, 0] = mask[:, -1] = True
+        return mask
+
+    @property
+    def contact_mask(self) -> np.ndarray:
+        """Points on the contact line (on the substrate z = 0)."""
+        return self.contact_mask_for(*self.shape)
+
+    @property
+    def apex_mask(self) -> np.ndarray:
+        """The collapsed apex row of a polar grid (empty for a square grid)."""
+        mask = np.zeros(self.shape, dtype=bool)
+        if self.layout == "polar":
+            mask[0] = True
+        return mask
+
+    @property
+    def params(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.lofter.params_u, self.lofter.params_v
+
+    # ------------------------------------------------------------ surface
+    @property
+    def surface(self) -> NurbsSurface:
+        if self._surface is None:
+            self._surface = self.lofter.loft(self.points)
+        return self._surface
+
+    def with_points(self, points) -> "Droplet":
+        """Same parameters and knots, new data points: the cheap re-loft."""
+        return Droplet(points, self.layout, self.degree, self.physics, self.lofter, self.clustering)
+
+    def reparameterized(self, points=None) -> "Droplet":
+        """New parameters and knots computed from the (new) data points: the report's re-sampling step."""
+        return Droplet(self.points if points is None else points, self.layout, self.degree, self.physics,
+                       clustering=self.clustering)
+
+    def with_physics(self, **changes) -> "Droplet":
+        out = Droplet.__new__(Droplet)
+        out.__dict__.update(self.__dict__)
+        out.physics = self.physics.with_(**changes)
+        return out
+
+    def __repr__(self) -> str:
+        m, n = self.shape
+        ph = self.physics
+        return (f"Droplet({self.layout} {m} x {n}, degree {self.degree}, {ph.contact_line} line, "
+                f"theta_Y {ph.young_angle} deg, G {ph.gravity}, V {ph.volume:.6g})")

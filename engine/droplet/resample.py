@@ -1,0 +1,121 @@
+"""Resampling: redistribute the data points along the current surface (the report's open problem).
+
+Relaxation moves points along normals; large shape changes (a contact line spreading outward)
+stretch some rows and squeeze others, and then the spline between them - its normals, curvature
+and contact angle - degrades, worst at the contact line. Resampling places the points again at
+their target arc-length fractions along the iso-curves of the current surface (meridians, then
+rows around the azimuth), and computes new parameters and knots for them. A pinned contact line
+keeps its points exactly; the shape changes only by the interpolation error (the caller restores
+the volume).
+
+Targets: the polar grid's clustered meridian fractions (``grids.polar_angles``) and equal azimuth
+steps; the square grid's equal steps in both directions.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..grids import polar_angles
+from .model import Droplet
+
+_FINE = 16  # samples per data interval for arc lengths
+
+
+def target_fractions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
+    """Intended arc-length fractions of the rows (along u) and columns (along v)."""
+    m, n = droplet.shape
+    if droplet.layout == "polar":
+        s, _ = polar_angles(m, n, droplet.clustering)
+        return s, np.arange(n) / n
+    return np.linspace(0.0, 1.0, m), np.linspace(0.0, 1.0, n)
+
+
+def _fractions(points: np.ndarray, closed: bool) -> np.ndarray:
+    """Chord-length fractions of the points along axis -2 (rows of shape (..., k, 3))."""
+    pts = np.concatenate([points, points[..., :1, :]], axis=-2) if closed else points
+    steps = np.linalg.norm(np.diff(pts, axis=-2), axis=-1)
+    cum = np.concatenate([np.zeros(steps.shape[:-1] + (1,)), np.cumsum(steps, axis=-1)], axis=-1)
+    total = np.where(cum[..., -1:] > 0, cum[..., -1:], 1.0)
+    frac = cum / total
+    return frac[..., :-1] if closed else frac
+
+
+def _deviation(frac: np.ndarray, target: np.ndarray, closed: bool) -> float:
+    """Largest offset of a fraction from its target, in units of the smaller neighbouring target step."""
+    gap = np.diff(np.concatenate([target, [1.0]]) if closed else target)
+    if closed:
+        local = np.minimum(gap, np.roll(gap, 1))
+    else:
+        local = np.concatenate([[gap[0]], np.minimum(gap[:-1], gap[1:]), [gap[-1]]])
+    return float(np.max(np.abs(frac - target) / local))
+
+
+def grid_quality(droplet: Droplet) -> float:
+    """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
+    tu, tv = target_fractions(droplet)
+    pts = droplet.points
+    meridians = np.swapaxes(pts, 0, 1)  # (n, m, 3): along u
+    rows = pts[1:] if droplet.layout == "polar" else pts
+    du = _deviation(_fractions(meridians, False), tu, False)
+    dv = _deviation(_fractions(rows, droplet.layout == "polar"), tv, droplet.layout == "polar")
+    return max(du, dv)
+
+
+def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool) -> np.ndarray:
+    """New points at target arc-length fractions along every u iso-curve through the data columns."""
+    surface = droplet.surface
+    m, n = droplet.shape
+    u_params, v_params = droplet.params
+    fine = np.linspace(surface.domain_u[0], surface.domain_u[1], _FINE * (m - 1) + 1)
+    curves = np.swapaxes(surface.evaluate_grid(fine, v_params), 0, 1)  # (n, F, 3)
+    frac = _fractions(curves, closed=False)  # (n, F)
+    u_new = np.stack([np.interp(target, frac[j], fine) for j in range(n)], axis=1)  # (m, n)
+    pts = surface.evaluate(u_new, np.broadcast_to(v_params, (m, n)))
+    if keep_ends:
+        pts[0], pts[-1] = droplet.points[0], droplet.points[-1]
+    return pts
+
+
+def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, closed: bool) -> np.ndarray:
+    """New points at target arc-length fractions along the v iso-curves of the given data rows.
+
+    A closed row keeps its first point where it is: fractions are counted from that point.
+    """
+    surface = droplet.surface
+    n = droplet.shape[1]
+    lo, hi = surface.domain_v
+    fine = np.linspace(lo, hi, _FINE * n + 1)
+    pts = np.array(droplet.points)
+    ui = droplet.params[0][rows]
+    frac = _fractions(surface.evaluate_grid(ui, fine), closed=False)  # (r, F)
+    v_new = np.empty((len(ui), target.size))
+    for k in range(len(ui)):
+        offset = np.interp(droplet.params[1][0], fine, frac[k]) if closed else 0.0
+        v_new[k] = np.interp((target + offset) % 1.0 if closed else target, frac[k], fine)
+    pts[rows] = surface.evaluate(np.broadcast_to(ui[:, None], v_new.shape), v_new)
+    return pts
+
+
+def resample(droplet: Droplet) -> Droplet:
+    """Data points redistributed to their target spacing on the current surface, with new parameters.
+
+    Contact-line points keep their positions when the line is pinned, and stay on the substrate
+    when it is free.
+    """
+    tu, tv = target_fractions(droplet)
+    pinned = droplet.physics.pinned
+    polar = droplet.layout == "polar"
+    pts = _redistribute_along_u(droplet, tu, keep_ends=pinned or not polar)
+    step1 = droplet.reparameterized(pts)
+    m = droplet.shape[0]
+    if polar:
+        rows = slice(1, m - 1 if pinned else m)
+        pts = _redistribute_along_v(step1, tv, rows, closed=True)
+    else:
+        pts = _redistribute_along_v(step1, tv, slice(1, m - 1), closed=False)
+        if pinned:
+            pts[:, 0], pts[:, -1] = step1.points[:, 0], step1.points[:, -1]
+    if pinned:
+        contact = droplet.contact_mask
+        pts[contact] = droplet.points[contact]
+    return droplet.reparameterized(pts)

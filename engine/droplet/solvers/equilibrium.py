@@ -1,0 +1,204 @@
+"""The default solver: minimise E at exactly constant volume by preconditioned quasi-Newton steps.
+
+Unknowns: one scalar per control point along a frozen direction (``dofs.NormalDofs``). Each step
+
+1. takes the exact gradients g = dE/dw and a = dV/dw;
+2. builds the L-BFGS direction with the Sobolev metric K as its initial Hessian
+   (``preconditioner.sobolev_metric``, factorised once and reused), projected so that it is
+   tangent to the volume constraint: p = -H (g - lambda a), lambda = a.Hg / a.Ha (the pressure);
+3. moves along p and restores the volume exactly along a fixed transversal direction: V is a
+   cubic polynomial of the control points, so the restoring offset is the root of a cubic, and
+   the fields at the quadrature nodes are linear in the control points, so trying a step length
+   costs no new products;
+4. accepts the step only if the energy decreased (Armijo on the constrained path), halving it
+   otherwise: the energy never increases and the volume is the target to rounding at every step.
+
+The metric makes steps independent of the grid spacing (no dt ~ h^2 limit). After large motions
+the directions are re-based at the current shape; when points have drifted from their target
+spacing they are resampled on the current surface (``resample``), the report's open problem.
+"""
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from ..dofs import NormalDofs
+from ..energy import EnergyModel, Evaluation, Fields, solve_cubic_nearest
+from ..model import Droplet
+from ..preconditioner import Metric, sobolev_metric
+from ..resample import grid_quality, resample
+from .base import Stepper
+
+_ARMIJO = 1e-4
+_MAX_HALVINGS = 30
+_STEP_FRACTION = 0.3     # a step moves no control point by more than this fraction of the spacing
+_REBASE_FRACTION = 1.0   # re-base once some point moved this fraction of the spacing since the last
+_RESAMPLE_QUALITY = 0.25  # resample once a point is this fraction of a spacing off its target
+_FINAL_QUALITY = 0.03    # at convergence points must be this close to their targets, else resample
+_FINAL_RESAMPLES = 4
+_METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
+
+
+class EquilibriumSolver(Stepper):
+    """Constrained quasi-Newton relaxation to the capillary equilibrium (the default method).
+
+    ``tol`` bounds the constrained gradient in the metric norm relative to the energy,
+    sqrt(g_L . H g_L / E): the predicted relative energy decrease of a Newton step is tol^2 / 2.
+    ``points_per_span``: Gauss-Legendre points per knot span (default: exact for the volume).
+    """
+
+    method = "default"
+
+    def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7, memory: int = 10,
+                 points_per_span: int | None = None):
+        super().__init__(droplet, max_steps, tol)
+        self.memory = int(memory)
+        self.points_per_span = points_per_span
+        self.rebases = 0
+        self.resamples = 0
+        self._final_resamples = 0
+        self._metric_age = 0
+        self.metric: Metric | None = None
+        self._adopt(droplet)
+        self._restore_volume()
+
+    # -------------------------------------------------------------- state
+    def _adopt(self, droplet: Droplet) -> None:
+        """Start from a droplet with its own lofting (at creation and after a resample)."""
+        self.state = droplet
+        self.model = EnergyModel(droplet, self.points_per_span)
+        self.P = np.ascontiguousarray(droplet.lofter.control_points(droplet.points))
+        self.fields = self.model.fields(self.P)
+        self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE)
+
+    def _rebase(self, metric: bool = True) -> None:
+        """New motion directions at the current shape; the quasi-Newton memory restarts.
+
+        The metric is refactorised only when asked: it merely preconditions and its dof structure
+        does not change, so a re-base after a large motion costs a few surface evaluations.
+        """
+        self.dofs = NormalDofs(self.state)
+        if metric:
+            self.metric = Metric(sobolev_metric(self.state, self.dofs))
+            self._metric_age = 0
+        self.P_ref = self.P.copy()
+        self.w = np.zeros(self.dofs.size)
+        self.pairs: deque = deque(maxlen=self.memory)
+        self.spacing = _grid_spacing(self.state.points)
+        self.fields = self.model.fields(self.P)  # re-synchronise the linearly updated fields
+        self.eval = self.model.evaluate(self.P, self.state.physics, fields=self.fields)
+        a = self.dofs.pull_back(self.eval.grad_volume)
+        self.h = self.metric.solve(a)  # volume-restoring motion: the metric gradient of V
+        self.D = self.dofs.displacement(self.h, self.P.shape)
+        self.fields_D = self.model.fields(self.D)
+        self.rebases += 1
+
+    def _restore_volume(self) -> None:
+        t = self._restoring_offset(self.fields)
+        if not np.isfinite(t):
+            raise ValueError("volume: the target volume cannot be reached from this shape by a smooth "
+                             "offset; start from a shape closer to it")
+        self._set_state(self.P + t * self.D, self.fields.plus(self.fields_D, t), self.w + t * self.h)
+
+    def _restoring_offset(self, fields: Fields) -> float:
+        """t with V(P + t D) equal to the target volume, from the cubic V(t)."""
+        coeffs = self.model.volume_cubic_fields(fields, self.fields_D)
+        return solve_cubic_nearest(coeffs, self.state.physics.volume)
+
+    def _set_state(self, P: np.ndarray, fields: Fields, w: np.ndarray, ev: Evaluation | None = None) -> None:
+        """Adopt control points P: the data points are the surface at the frozen parameters, A_u P A_v^T."""
+        self.P, self.fields, self.w = P, fields, w
+        self.eval = ev if ev is not None else self.model.evaluate(P, self.state.physics, fields=fields)
+        lofter = self.state.lofter
+        nu, nv = P.shape[:2]
+        rows = (lofter.collocation_u.matrix @ P.reshape(nu, -1)).reshape(nu, nv, 3)
+        cols = lofter.collocation_v.matrix @ np.swapaxes(rows, 0, 1).reshape(nv, -1)
+        self.state = self.state.with_points(np.swapaxes(cols.reshape(nv, nu, 3), 0, 1))
+
+    # -------------------------------------------------------------- quasi-Newton
+    def _apply_inverse(self, G: np.ndarray) -> np.ndarray:
+        """L-BFGS two-loop recursion with H0 = K^-1, on the columns of G (ndof, k) at once."""
+        Q = G.copy()
+        alphas = []
+        for s, y, rho in reversed(self.pairs):
+            alpha = rho * (s @ Q)
+            alphas.append(alpha)
+            Q -= np.outer(y, alpha)
+        R = self.metric.solve(Q)
+        for (s, y, rho), alpha in zip(self.pairs, reversed(alphas)):
+            beta = rho * (y @ R)
+            R += np.outer(s, alpha - beta)
+        return R
+
+    def _advance(self) -> float:
+        g = self.dofs.pull_back(self.eval.grad_energy)
+        a = self.dofs.pull_back(self.eval.grad_volume)
+        Hg, Ha = self._apply_inverse(np.stack([g, a], axis=1)).T
+        lam = (a @ Hg) / (a @ Ha)
+        p = -(Hg - lam * Ha)
+        slope = float((g - lam * a) @ p)
+        energy = self.eval.energy
+        residual = float(np.sqrt(max(-slope, 0.0) / max(abs(energy), 1e-300)))
+        if residual < self.tol:
+            if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
+                self._final_resamples += 1  # converged on a drifted grid: redistribute and go on
+                self._resample()
+            else:
+                self._finish(True, f"converged: residual {residual:.1e} < tol {self.tol:.0e}")
+            return residual
+        if slope >= 0:  # the memory gave an ascent direction: drop it, take the plain metric step
+            self.pairs.clear()
+            return self._advance()
+        Dp = self.dofs.displacement(p, self.P.shape)
+        fields_p = self.model.fields(Dp)
+        step = min(1.0, _STEP_FRACTION * self.spacing / max(np.abs(p).max(), 1e-300))
+        for _ in range(_MAX_HALVINGS):
+            trial_fields = self.fields.plus(fields_p, step)
+            t = self._restoring_offset(trial_fields)
+            if np.isfinite(t):
+                P = self.P + step * Dp + t * self.D
+                trial_fields = trial_fields.plus(self.fields_D, t)
+                trial = self.model.evaluate(P, self.state.physics, fields=trial_fields)
+                if np.isfinite(trial.energy) and trial.energy <= energy + _ARMIJO * step * slope:
+                    self._accept(P, trial_fields, self.w + step * p + t * self.h, trial, g, a, lam)
+                    return residual
+            step *= 0.5
+        if self.pairs or self._metric_age > 0:  # retry with fresh memory and metric before giving up
+            self._rebase(metric=True)
+            return residual
+        self._finish(residual < 1e3 * self.tol,
+                     f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
+        return residual
+
+    def _accept(self, P: np.ndarray, fields: Fields, w_new: np.ndarray, ev: Evaluation,
+                g_old: np.ndarray, a_old: np.ndarray, lam: float) -> None:
+        """Take the step and store the curvature pair of the Lagrangian (at the current pressure)."""
+        s = w_new - self.w
+        y = (self.dofs.pull_back(ev.grad_energy) - g_old) - lam * (self.dofs.pull_back(ev.grad_volume) - a_old)
+        sy = float(s @ y)
+        if sy > 1e-12 * np.linalg.norm(s) * np.linalg.norm(y):
+            self.pairs.append((s, y, 1.0 / sy))
+        self._set_state(P, fields, w_new, ev)
+        if grid_quality(self.state) > _RESAMPLE_QUALITY:
+            self._resample()
+        elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
+            self._rebase(metric=False)
+
+    def _resample(self) -> None:
+        """Redistribute the data points on the current surface, then restore the volume exactly."""
+        self.resamples += 1
+        self._metric_age += 1
+        self._adopt(resample(self.state))
+        self._restore_volume()
+
+    def _energy_volume(self) -> tuple[float, float]:
+        return self.eval.energy, self.eval.volume
+
+
+def _grid_spacing(points: np.ndarray) -> float:
+    """Typical distance between neighbouring data points (median; the collapsed apex row ignored)."""
+    du = np.linalg.norm(np.diff(points, axis=0), axis=-1)
+    dv = np.linalg.norm(np.diff(points, axis=1), axis=-1)
+    positive = np.concatenate([du[du > 0], dv[dv > 0]])
+    return float(np.median(positive)) if positive.size else 1.0
