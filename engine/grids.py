@@ -19,7 +19,7 @@ from typing import Callable
 
 import numpy as np
 
-from .nurbs.validation import check_degree, finite_array
+from .nurbs.validation import check_degree, check_positive, check_real, finite_array
 
 
 def point_cloud(surface: Callable, u, v) -> np.ndarray:
@@ -28,6 +28,8 @@ def point_cloud(surface: Callable, u, v) -> np.ndarray:
     ``surface(U, V)`` takes broadcast parameter arrays and returns (..., 3) points or (..., 4)
     homogeneous-free (x, y, z, w) values; w defaults to 1.
     """
+    if not callable(surface):
+        raise ValueError(f"surface must be a callable surface(U, V), got {type(surface).__name__}")
     u = finite_array(u, "u", ndim=1)
     v = finite_array(v, "v", ndim=1)
     values = finite_array(surface(u[:, None], v[None, :]), "surface(u, v)", ndim=3, last=(3, 4))
@@ -38,6 +40,9 @@ def point_cloud(surface: Callable, u, v) -> np.ndarray:
 
 def separable_point_cloud(f: Callable, g: Callable, u, v) -> np.ndarray:
     """P[i][j][k] = f_i(u_j) g_i(v_k): the report's product form, f and g returning (..., 4)."""
+    for fn, name in ((f, "f"), (g, "g")):
+        if not callable(fn):
+            raise ValueError(f"{name} must be a callable returning (..., 4) values, got {type(fn).__name__}")
     fu = finite_array(f(finite_array(u, "u", ndim=1)), "f(u)", ndim=2, last=4)
     gv = finite_array(g(finite_array(v, "v", ndim=1)), "g(v)", ndim=2, last=4)
     return np.einsum("ji,ki->ijk", fu, gv)
@@ -51,6 +56,8 @@ def as_points(cloud: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     points = np.moveaxis(cloud[:3], 0, -1)
     if cloud.shape[0] == 3 or np.all(cloud[3] == 1.0):
         return points, None
+    if np.any(cloud[3] <= 0):
+        raise ValueError(f"cloud: the weights cloud[3] must be positive (got minimum {cloud[3].min()})")
     return points, cloud[3]
 
 
@@ -73,6 +80,7 @@ def polar_angles(rows: int, columns: int, clustering: float = DEFAULT_CLUSTERING
     middle (a 33 x 32 cubic hemisphere: |H - 1| < 1.9e-3 everywhere against 2.5e-3 unclustered).
     """
     rows, columns = _check_grid_size(rows, columns)
+    clustering = check_real(clustering, "clustering")
     if not 0.0 <= clustering < 1.0:
         raise ValueError(f"clustering must lie in [0, 1), got {clustering}")
     t = np.linspace(0.0, 1.0, rows)
@@ -88,8 +96,7 @@ def hemisphere_polar_grid(rows: int, columns: int, radius: float = 1.0,
     Row i sits at polar angle (pi / 2) s_i (see :func:`polar_angles`): row 0 is the apex (0, 0, R),
     the last row the equator on z = 0; columns are equally spaced in azimuth.
     """
-    if not radius > 0:
-        raise ValueError(f"radius must be > 0, got {radius}")
+    radius = check_positive(radius, "radius")
     s, phi = polar_angles(rows, columns, clustering)
     return spherical_cap_polar_grid(rows, columns, radius, np.pi / 2, s=s, phi=phi)
 
@@ -103,12 +110,20 @@ def spherical_cap_polar_grid(rows: int, columns: int, sphere_radius: float, cont
     (0, 0, -R cos(theta)) (s, phi from :func:`polar_angles` unless given), so the last row lies on
     the contact line; caps above 90 degrees overhang their base.
     """
-    if not sphere_radius > 0:
-        raise ValueError(f"sphere_radius must be > 0, got {sphere_radius}")
+    sphere_radius = check_positive(sphere_radius, "sphere_radius")
+    contact_angle = check_real(contact_angle, "contact_angle")
     if not 0 < contact_angle < np.pi:
         raise ValueError(f"contact_angle must lie in (0, pi) radians, got {contact_angle}")
     if s is None or phi is None:
         s, phi = polar_angles(rows, columns)
+    rows, columns = _check_grid_size(rows, columns)
+    s = finite_array(s, "s", ndim=1)
+    phi = finite_array(phi, "phi", ndim=1)
+    if s.size != rows or s[0] != 0.0 or s[-1] != 1.0 or np.any(np.diff(s) <= 0):
+        raise ValueError(f"s must hold rows = {rows} increasing meridian fractions from 0 to 1, got {s.size} values "
+                         f"in [{s.min()}, {s.max()}]")
+    if phi.size != columns:
+        raise ValueError(f"phi must hold columns = {columns} azimuths, got {phi.size}")
     alpha = contact_angle * np.asarray(s)[:, None]
     R = sphere_radius
     pts = np.empty((alpha.shape[0], len(phi), 3))
@@ -128,8 +143,7 @@ def quartic_dome_grid(rows: int, columns: int, half_width: float = 1.0, height: 
     Su x Sv points up, out of the liquid.
     """
     rows, columns = _check_grid_size(rows, columns)
-    if not half_width > 0 or not height > 0:
-        raise ValueError(f"half_width and height must be > 0, got {half_width}, {height}")
+    half_width, height = check_positive(half_width, "half_width"), check_positive(height, "height")
     u = np.linspace(-1.0, 1.0, rows)[:, None]
     v = np.linspace(-1.0, 1.0, columns)[None, :]
     pts = np.empty((rows, columns, 3))

@@ -32,19 +32,46 @@ class SurfaceCurvature:
             return cls(gaussian=gaussian, mean=mean, k1=mean + root, k2=mean - root)
 
 
+def _array(values, name: str) -> np.ndarray:
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be an array of real numbers: {exc}") from None
+
+
+def _table(d, order: int, name: str = "d") -> np.ndarray:
+    """A derivative table (..., K + 1, L + 1, 3) holding at least the entries up to ``order``."""
+    d = _array(d, name)
+    if d.ndim < 3 or d.shape[-1] != 3 or d.shape[-3] < order + 1 or d.shape[-2] < order + 1:
+        raise ValueError(f"{name} must be a derivative table of shape (..., K + 1, L + 1, 3) with K, L >= {order}, "
+                         f"got shape {d.shape}")
+    return d
+
+
+def _vectors(values, name: str) -> np.ndarray:
+    arr = _array(values, name)
+    if arr.ndim < 1 or arr.shape[-1] != 3:
+        raise ValueError(f"{name} must have 3 coordinates on its last axis, got shape {arr.shape}")
+    return arr
+
+
 def unit(vectors: np.ndarray) -> np.ndarray:
     """Normalise along the last axis; zero vectors stay zero instead of becoming NaN."""
+    vectors = _array(vectors, "vectors")
     norm = np.linalg.norm(vectors, axis=-1, keepdims=True)
     return np.divide(vectors, norm, out=np.zeros_like(vectors), where=norm > 0)
 
 
 def raw_normal(d: np.ndarray) -> np.ndarray:
     """Su x Sv (not normalised): its length is the area element |Su x Sv|."""
+    d = _table(d, 1)
     return np.cross(d[..., 1, 0, :], d[..., 0, 1, :])
 
 
 def curvature_from_derivatives(d: np.ndarray, normal: np.ndarray) -> SurfaceCurvature:
     """Gaussian, mean and principal curvatures from first and second fundamental forms."""
+    d = _table(d, 2)
+    normal = _vectors(normal, "normal")
     su, sv = d[..., 1, 0, :], d[..., 0, 1, :]
     E = np.einsum("...i,...i", su, su)
     F = np.einsum("...i,...i", su, sv)
@@ -79,6 +106,11 @@ def curvature_from_normal_sections(normal: np.ndarray, tangents: np.ndarray,
     normal: (..., 3) unit normals; tangents, second: (..., S, 3) first and second derivatives of
     S >= 3 curves through each point, in distinct directions.
     """
+    normal = _vectors(normal, "normal")
+    tangents, second = _vectors(tangents, "tangents"), _vectors(second, "second")
+    if tangents.ndim < 2 or tangents.shape[-2] < 3 or second.shape != tangents.shape:
+        raise ValueError(f"tangents and second must have the same shape (..., S, 3) with S >= 3 curves, got "
+                         f"{tangents.shape} and {second.shape}")
     n = normal[..., None, :]
     t = tangents - np.einsum("...si,...si->...s", tangents, n)[..., None] * n
     e1, e2 = tangent_frame(normal)

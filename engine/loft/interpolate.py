@@ -94,11 +94,11 @@ class Lofter:
 
     def __init__(self, params_u, params_v, degree_u: int, degree_v: int,
                  periodic_u: bool = False, periodic_v: bool = False):
-        self.params_u = finite_array(params_u, "params_u", ndim=1)
-        self.params_v = finite_array(params_v, "params_v", ndim=1)
+        self.periodic_u, self.periodic_v = bool(periodic_u), bool(periodic_v)
+        self.params_u = _check_params(params_u, "params_u", self.periodic_u)
+        self.params_v = _check_params(params_v, "params_v", self.periodic_v)
         self.degree_u = _check_degree_for(degree_u, self.params_u.size, "degree_u")
         self.degree_v = _check_degree_for(degree_v, self.params_v.size, "degree_v")
-        self.periodic_u, self.periodic_v = bool(periodic_u), bool(periodic_v)
         self.knots_u = _knots(self.params_u, self.degree_u, self.periodic_u)
         self.knots_v = _knots(self.params_v, self.degree_v, self.periodic_v)
         self.collocation_u = Collocation(self.degree_u, self.knots_u, self.params_u, self.periodic_u, "u")
@@ -127,6 +127,7 @@ class Lofter:
 
     def control_points(self, points: np.ndarray) -> np.ndarray:
         """Distinct control points (m, n, c) of the grid ``points`` (m, n, c): A_u^-1 X A_v^-T."""
+        points = finite_array(points, "points", ndim=3)
         if points.shape[:2] != self.shape:
             raise ValueError(f"points must be a grid of shape {self.shape} + (coordinates,), got {points.shape}")
         rows = self.collocation_u.solve(points)
@@ -144,6 +145,17 @@ class Lofter:
         control, w = _split_weights(control, rational)
         return NurbsSurface(control, self.knots_u, self.knots_v, self.degree_u, self.degree_v, w,
                             periodic_u=self.periodic_u, periodic_v=self.periodic_v)
+
+
+def _check_params(params, name: str, periodic: bool) -> np.ndarray:
+    """Interpolation parameters: strictly increasing; within one period [0, 1) when periodic."""
+    t = finite_array(params, name, ndim=1)
+    if t.size < 2 or np.any(np.diff(t) <= 0):
+        raise ValueError(f"{name} must be at least 2 strictly increasing values, got {t.size}")
+    if periodic and (t[0] < 0.0 or t[-1] >= 1.0):
+        raise ValueError(f"{name} of a periodic direction must lie in [0, 1) (one period), got "
+                         f"[{t[0]}, {t[-1]}]")
+    return t
 
 
 def _checked_grid(points) -> np.ndarray:

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..nurbs.validation import check_choice, finite_array
+
 PARAMETERIZATIONS = ("chord", "centripetal", "uniform")
 
 
@@ -28,6 +30,10 @@ def row_parameters(points: np.ndarray, kind: str, closed: bool = False) -> np.nd
     Open rows give n values from 0 to 1; closed rows give n values in [0, 1) (the closing chord from
     the last point back to the first is the last step). Rows of zero total length are skipped.
     """
+    points = finite_array(points, "points")
+    if points.ndim < 2 or points.shape[-2] < 2:
+        raise ValueError(f"points must have shape (..., n, d) with n >= 2 points per row, got {points.shape}")
+    check_choice(kind, "kind", PARAMETERIZATIONS)
     steps = _steps(points, kind, closed)
     steps = steps.reshape(-1, steps.shape[-1])
     total = steps.sum(axis=1)

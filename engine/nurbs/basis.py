@@ -8,16 +8,11 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from .validation import check_degree, check_order, finite_array
+from .validation import check_degree, check_knot_vector, check_order, finite_array
 
 
 def _n_ctrl(degree: int, knots: np.ndarray) -> int:
-    n = knots.size - degree - 1
-    if n < degree + 1:
-        raise ValueError(
-            f"knots: {knots.size} values give {n} control points for degree {degree}; "
-            f"at least degree + 1 = {degree + 1} are needed (len(knots) >= 2 * degree + 2)")
-    return n
+    return knots.size - degree - 1
 
 
 def find_span(degree: int, knots, u) -> np.ndarray:
@@ -28,8 +23,7 @@ def find_span(degree: int, knots, u) -> np.ndarray:
     curve's end point is reached. Parameters outside the domain [U[p], U[n]] raise ValueError.
     """
     p = check_degree(degree, minimum=0)
-    U = finite_array(knots, "knots", ndim=1)
-    n = _n_ctrl(p, U)
+    U, n = check_knot_vector(knots, p)
     u = finite_array(u, "u")
     lo, hi = U[p], U[n]
     tol = 1e-12 * max(1.0, abs(lo), abs(hi))
@@ -54,7 +48,7 @@ def basis_functions(degree: int, knots, u, order: int = 0) -> np.ndarray:
     """
     p = check_degree(degree, minimum=0)
     order = check_order(order)
-    U = finite_array(knots, "knots", ndim=1)
+    U, _ = check_knot_vector(knots, p)
     span = find_span(p, U, u)
     u = np.asarray(u, dtype=float)
     return _ders_basis(p, U, span.ravel(), np.clip(u.ravel(), U[p], U[-p - 1]), order).reshape(
@@ -127,9 +121,13 @@ def basis_matrices(degree: int, knots, u, order: int = 0, fold: int | None = Non
     Tensor-grid evaluation is then ``B_u @ P @ B_v.T``: two small dense products.
     """
     p = check_degree(degree, minimum=0)
-    U = finite_array(knots, "knots", ndim=1)
-    n = _n_ctrl(p, U)
-    u = np.atleast_1d(np.asarray(u, dtype=float)).ravel()
+    order = check_order(order)
+    U, n = check_knot_vector(knots, p)
+    if fold is not None:
+        fold = check_degree(fold, "fold", minimum=1)
+        if fold > n:
+            raise ValueError(f"fold must be between 1 and the number of control points ({n}), got {fold}")
+    u = np.atleast_1d(finite_array(u, "u")).ravel()
     span = find_span(p, U, u)
     vals = _ders_basis(p, U, span, np.clip(u, U[p], U[n]), order)
     cols = span[:, None] - p + np.arange(p + 1)

@@ -26,7 +26,9 @@ class NurbsCurve:
     def __init__(self, control_points, knots, degree: int, weights=None, *, periodic: bool = False):
         self.degree = check_degree(degree)
         self.control_points = finite_array(control_points, "control_points", ndim=2)
-        n = self.control_points.shape[0]
+        n, d = self.control_points.shape
+        if d < 1:
+            raise ValueError(f"control_points must have at least one coordinate, got shape {self.control_points.shape}")
         if n < self.degree + 1:
             raise ValueError(f"control_points: degree {self.degree} needs at least {self.degree + 1} points, got {n}")
         self.knots = check_knots(knots, self.degree, n)

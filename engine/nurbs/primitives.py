@@ -9,7 +9,7 @@ import numpy as np
 
 from .curve import NurbsCurve
 from .surface import NurbsSurface
-from .validation import finite_array
+from .validation import check_positive, check_real, finite_array
 
 _S = np.sqrt(0.5)
 _CIRCLE_KNOTS = np.array([0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1], dtype=float)
@@ -19,8 +19,7 @@ _CIRCLE_WEIGHTS = np.array([1, _S, 1, _S, 1, _S, 1, _S, 1])
 
 def circle(radius: float = 1.0, center=(0.0, 0.0)) -> NurbsCurve:
     """Full circle as a 9-point rational quadratic, counter-clockwise from (center + (r, 0))."""
-    if not radius > 0:
-        raise ValueError(f"radius must be > 0, got {radius}")
+    radius = check_positive(radius, "radius")
     c = finite_array(center, "center", ndim=1, last=2)
     return NurbsCurve(c + radius * _CIRCLE_UNIT, _CIRCLE_KNOTS, 2, _CIRCLE_WEIGHTS)
 
@@ -31,6 +30,8 @@ def revolve(profile: NurbsCurve) -> NurbsSurface:
     u follows the profile, v goes once counter-clockwise around z (seen from +z). The control
     net is the tensor product of the profile with the 9-point circle, weights multiplied.
     """
+    if not isinstance(profile, NurbsCurve):
+        raise ValueError(f"profile must be a NurbsCurve, got {type(profile).__name__}")
     if profile.dimension != 2:
         raise ValueError("profile must be a 2-D curve in the (x, z) half-plane")
     xz = profile.control_points
@@ -46,8 +47,7 @@ def revolve(profile: NurbsCurve) -> NurbsSurface:
 
 def sphere(radius: float = 1.0) -> NurbsSurface:
     """Sphere centred at the origin, u from the north pole (u = 0) to the south pole; normal outward."""
-    if not radius > 0:
-        raise ValueError(f"radius must be > 0, got {radius}")
+    radius = check_positive(radius, "radius")
     half = radius * np.array([[0, 1], [1, 1], [1, 0], [1, -1], [0, -1]], dtype=float)
     profile = NurbsCurve(half, [0, 0, 0, 0.5, 0.5, 1, 1, 1], 2, [1, _S, 1, _S, 1])
     return revolve(profile)
@@ -55,6 +55,7 @@ def sphere(radius: float = 1.0) -> NurbsSurface:
 
 def torus(major: float, minor: float) -> NurbsSurface:
     """Torus about the z axis with tube radius ``minor`` < ``major``; normal outward."""
+    major, minor = check_real(major, "major"), check_real(minor, "minor")
     if not (major > minor > 0):
         raise ValueError(f"torus needs major > minor > 0, got major={major}, minor={minor}")
     # the tube profile runs clockwise in (x, z): top, outer equator, bottom, inner equator

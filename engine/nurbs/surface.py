@@ -18,6 +18,13 @@ from .rational import homogeneous, surface_quotient
 from .validation import check_degree, check_knots, check_order, check_weights, finite_array
 
 _EDGES = ("u0", "u1", "v0", "v1")
+
+
+def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        return np.broadcast_arrays(u, v)
+    except ValueError:
+        raise ValueError(f"u and v must broadcast against each other, got shapes {u.shape} and {v.shape}") from None
 _SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
 
 
@@ -106,7 +113,7 @@ class NurbsSurface:
         u, v = self._params(u, v)
         if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
             return self._grid(u[:, 0], v[0], order)
-        u, v = np.broadcast_arrays(u, v)
+        u, v = _broadcast(u, v)
         return self._scattered(u.ravel(), v.ravel(), order).reshape(u.shape + (order + 1, order + 1, 3))
 
     def derivatives_grid(self, u, v, order: int = 1) -> np.ndarray:
@@ -185,7 +192,7 @@ class NurbsSurface:
         if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
             d = self._grid(u[:, 0], v[0], 1)
         else:
-            shape = np.broadcast_shapes(u.shape, v.shape)
+            shape = _broadcast(u, v)[0].shape
             d = self._scattered(np.broadcast_to(u, shape).ravel(), np.broadcast_to(v, shape).ravel(),
                                 1).reshape(shape + (2, 2, 3))
         return self._normals(u, v, d)

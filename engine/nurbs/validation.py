@@ -46,6 +46,46 @@ def finite_array(values, name: str, ndim: int | None = None, last: int | tuple |
     return arr
 
 
+def check_real(value, name: str) -> float:
+    """A finite real number (a Python or numpy scalar, or a 0-d array; not a bool or a string)."""
+    if not isinstance(value, (bool, np.bool_, str, bytes)):
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            arr = None
+        if arr is not None and arr.ndim == 0 and np.isfinite(arr):
+            return float(arr)
+    raise ValueError(f"{name} must be a finite real number, got {value!r}")
+
+
+def check_positive(value, name: str) -> float:
+    """A finite real number > 0 (radii, lengths, heights)."""
+    x = check_real(value, name)
+    if not x > 0:
+        raise ValueError(f"{name} must be > 0, got {value!r}")
+    return x
+
+
+def check_knot_vector(knots, degree: int, name: str = "knots") -> tuple[np.ndarray, int]:
+    """A knot vector on its own (the number of control points follows from its length).
+
+    Returns the knots as an array and n = len(knots) - degree - 1. Rules: finite, 1-D, at least
+    2 degree + 2 values, non-decreasing and a domain [U[p], U[n]] of positive length.
+    """
+    U = finite_array(knots, name, ndim=1)
+    n = U.size - degree - 1
+    if n < degree + 1:
+        raise ValueError(
+            f"{name}: {U.size} values give {n} control points for degree {degree}; "
+            f"at least degree + 1 = {degree + 1} are needed (len({name}) >= 2 * degree + 2)")
+    if np.any(np.diff(U) < 0):
+        raise ValueError(f"{name} must be non-decreasing")
+    if not U[n] > U[degree]:
+        raise ValueError(f"{name} must span a domain [U[degree], U[n]] of positive length, got "
+                         f"[{U[degree]}, {U[n]}]")
+    return U, n
+
+
 def check_knots(knots, degree: int, n_ctrl: int, name: str = "knots") -> np.ndarray:
     """Validate a knot vector for ``n_ctrl`` control points of the given degree.
 
