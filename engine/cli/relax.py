@@ -1,10 +1,134 @@
-"""``python -m engine relax``: relax a droplet to equilibrium (placeholder)."""
+"""``python -m engine relax``: relax a droplet to equilibrium and report its numbers.
+
+Prints a readable summary, or with ``--json`` one JSON object as the last line of stdout.
+Invalid arguments exit with status 2 and one line on stderr.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from ..droplet import (METHODS, SHAPES, bump_perturbation, make_solver, quartic_dome, spherical_cap)
+from ..droplet.model import GRAVITY_RANGE, YOUNG_ANGLE_RANGE
 
 
-def add_parser(sub):
-    p = sub.add_parser("relax", help="relax a droplet to its equilibrium shape")
+def add_parser(sub) -> None:
+    p = sub.add_parser("relax", help="relax a droplet to its equilibrium shape",
+                       description="Relax a droplet (surface tension 1) to the minimum of "
+                                   "E = A_lv - cos(theta_Y) A_sl + G * integral(z dV) at fixed volume.")
+    p.add_argument("--shape", choices=SHAPES, default="cap",
+                   help="starting shape: spherical cap on a polar grid, or the report's quartic dome")
+    p.add_argument("--grid", type=int, default=32, help="grid size N (N x N data points), 6 to 256")
+    p.add_argument("--degree", type=int, default=3, help="NURBS degree in both directions (3 to 5 advised)")
+    p.add_argument("--contact-line", choices=("pinned", "free"), required=True)
+    p.add_argument("--base-radius", type=float, default=None,
+                   help="base radius of the cap (half width of the dome); default: the hemisphere of the volume")
+    p.add_argument("--volume", type=float, required=True, help="droplet volume (> 0)")
+    p.add_argument("--young-angle", type=float, default=90.0,
+                   help=f"Young contact angle in degrees, {YOUNG_ANGLE_RANGE[0]:g} to {YOUNG_ANGLE_RANGE[1]:g}")
+    p.add_argument("--gravity", type=float, default=0.0,
+                   help=f"G = rho g / gamma in 1/length^2, {GRAVITY_RANGE[0]:g} to {GRAVITY_RANGE[1]:g}")
+    p.add_argument("--perturb", type=float, default=0.0, metavar="AMP",
+                   help="perturb the start by three random smooth bumps of this amplitude along the normals")
+    p.add_argument("--seed", type=int, default=0, help="random seed of --perturb")
+    p.add_argument("--method", choices=METHODS, default="default")
+    p.add_argument("--max-steps", type=int, default=None, help="step limit (default 500; seed method 20000)")
+    p.add_argument("--tol", type=float, default=None, help="convergence tolerance (default 1e-7; seed 1e-4)")
+    p.add_argument("--history", metavar="FILE.csv", default=None, help="write one CSV row per step")
+    p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
-    raise NotImplementedError
+def build_droplet(args: argparse.Namespace):
+    """The starting droplet the arguments describe (perturbed if asked)."""
+    if args.shape == "cap":
+        drop = spherical_cap(args.grid, args.degree, base_radius=args.base_radius, volume=args.volume,
+                             contact_line=args.contact_line, young_angle=args.young_angle,
+                             gravity=args.gravity)
+    else:
+        drop = quartic_dome(args.grid, args.degree, half_width=args.base_radius or 1.0, volume=args.volume,
+                            contact_line=args.contact_line, young_angle=args.young_angle, gravity=args.gravity)
+    if args.perturb:
+        drop = random_bumps(drop, args.perturb, args.seed)
+    return drop
+
+
+def random_bumps(drop, amplitude: float, seed: int, count: int = 3):
+    """``count`` smooth Gaussian bumps of random sign at random data points, width 0.3 x droplet size."""
+    rng = np.random.default_rng(seed)
+    m, n = drop.shape
+    size = float(np.ptp(drop.points.reshape(-1, 3), axis=0).max())
+    for _ in range(count):
+        center = drop.points[rng.integers(1, m - 1), rng.integers(0, n)]
+        drop = bump_perturbation(drop, amplitude * rng.choice([-1.0, 1.0]), 0.3 * size, center)
+    return drop
+
+
+def summary_dict(solver, wall_s: float) -> dict:
+    d = solver.diagnostics.as_dict()
+    out = {k: d[k] for k in ("volume", "volume_rel_error", "energy", "apex_height", "base_radius",
+                             "contact_angle_deg", "mean_curvature")}
+    out.update(steps=solver.steps, converged=solver.converged, wall_s=wall_s, method=solver.method,
+               message=solver.message, target_volume=d["target_volume"], area_lv=d["area_lv"],
+               area_sl=d["area_sl"], young_laplace=d["young_laplace"])
+    return out
+
+
+def _finite(obj) -> bool:
+    if isinstance(obj, dict):
+        return all(_finite(v) for v in obj.values())
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    return True
+
+
+def write_history(path: str, solver) -> None:
+    with open(path, "w", newline="") as fh:
+        rows = [r.as_dict() for r in solver.history]
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["step"])
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.grid is not None and not 6 <= args.grid <= 256:
+        raise ValueError(f"--grid must be an integer from 6 to 256, got {args.grid}")
+    seed_method = args.method == "seed"
+    options = {"max_steps": args.max_steps or (20000 if seed_method else 500),
+               "tol": args.tol or (1e-4 if seed_method else 1e-7)}
+    drop = build_droplet(args)
+    t0 = time.perf_counter()
+    solver = make_solver(drop, args.method, **options)
+    solver.run()
+    wall = time.perf_counter() - t0
+    result = summary_dict(solver, wall)
+    if not _finite(result):
+        print("python -m engine relax: error: the solver produced non-finite numbers; "
+              "try a finer grid or a smaller perturbation", file=sys.stderr)
+        return 3
+    if args.history:
+        write_history(args.history, solver)
+    if args.json:
+        print(json.dumps(result))
+    else:
+        print(format_summary(result))
+    return 0
+
+
+def format_summary(r: dict) -> str:
+    br, ca, mc = r["base_radius"], r["contact_angle_deg"], r["mean_curvature"]
+    return "\n".join([
+        f"{r['message']} ({r['steps']} steps, {r['wall_s']:.3f} s, method {r['method']})",
+        f"volume          {r['volume']:.10g}  (relative error {r['volume_rel_error']:.1e})",
+        f"energy          {r['energy']:.10g}",
+        f"apex height     {r['apex_height']:.8g}",
+        f"base radius     mean {br['mean']:.8g}  min {br['min']:.8g}  max {br['max']:.8g}",
+        f"contact angle   mean {ca['mean']:.5f}  min {ca['min']:.5f}  max {ca['max']:.5f} deg",
+        f"mean curvature  mean {mc['mean']:.8g}  cv {mc['cv']:.2e}",
+    ])

@@ -153,12 +153,17 @@ class EquilibriumSolver(Stepper):
         Dp = self.dofs.displacement(p, self.P.shape)
         fields_p = self.model.fields(Dp)
         step = min(1.0, _STEP_FRACTION * self.spacing / max(np.abs(p).max(), 1e-300))
+        below = False
         for _ in range(_MAX_HALVINGS):
             trial_fields = self.fields.plus(fields_p, step)
             t = self._restoring_offset(trial_fields)
             if np.isfinite(t):
                 P = self.P + step * Dp + t * self.D
                 trial_fields = trial_fields.plus(self.fields_D, t)
+                if trial_fields.S[:, 2].min() < -1e-9 * self.spacing:  # liquid below the substrate
+                    below = True
+                    step *= 0.5
+                    continue
                 trial = self.model.evaluate(P, self.state.physics, fields=trial_fields)
                 if np.isfinite(trial.energy) and trial.energy <= energy + _ARMIJO * step * slope:
                     self._accept(P, trial_fields, self.w + step * p + t * self.h, trial, g, a, lam)
@@ -167,8 +172,12 @@ class EquilibriumSolver(Stepper):
         if self.pairs or self._metric_age > 0:  # retry with fresh memory and metric before giving up
             self._rebase(metric=True)
             return residual
-        self._finish(residual < 1e3 * self.tol,
-                     f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
+        if below:
+            self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
+                                "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
+        else:
+            self._finish(residual < 1e3 * self.tol,
+                         f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
         return residual
 
     def _accept(self, P: np.ndarray, fields: Fields, w_new: np.ndarray, ev: Evaluation,

@@ -1,0 +1,158 @@
+"""Meshes for display: the tessellated NURBS surface with curvature, and the control grid.
+
+A host (the Blender add-on) shows a droplet as two meshes: the surface sampled finer than the
+grid, with mean and Gaussian curvature per vertex, and the report's data points as a grid of
+vertices and edges that the user may move. Both layouts keep the collapsed apex of a polar grid
+as one vertex (a fan of triangles) so that no degenerate faces appear. Faces are ordered so that
+their right-hand normal is Su x Sv: pointing out of the liquid.
+
+``Tessellator`` caches the basis matrices of its sample grid (the knots are frozen), so updating
+the mesh each step costs six small products.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry.fundamental_forms import curvature_from_derivatives, unit
+from ..nurbs.basis import basis_matrices
+from ..nurbs.validation import check_degree
+from .model import Droplet
+
+_PAIRS = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
+
+
+@dataclass
+class SurfaceMesh:
+    """vertices (N, 3); quads (F, 4) and triangles (T, 3) as vertex indices; per-vertex unit
+    normals (N, 3), mean and gaussian curvature (N,), principal k1 >= k2 (N,)."""
+    vertices: np.ndarray
+    quads: np.ndarray
+    triangles: np.ndarray
+    normals: np.ndarray
+    mean: np.ndarray
+    gaussian: np.ndarray
+    k1: np.ndarray
+    k2: np.ndarray
+
+
+def _grid_faces(rows: int, cols: int, closed: bool, offset: int = 0) -> np.ndarray:
+    """Quads of a rows x cols vertex grid (row-major), closed along the columns if asked."""
+    i, j = np.meshgrid(np.arange(rows - 1), np.arange(cols if closed else cols - 1), indexing="ij")
+    j1 = (j + 1) % cols
+    idx = lambda a, b: offset + a * cols + b
+    return np.stack([idx(i, j), idx(i + 1, j), idx(i + 1, j1), idx(i, j1)], axis=-1).reshape(-1, 4)
+
+
+class Tessellator:
+    """Samples a droplet's surface ``resolution`` times finer than its data grid."""
+
+    def __init__(self, droplet: Droplet, resolution: int = 4):
+        self.resolution = check_degree(resolution, "resolution", minimum=1)
+        self.layout = droplet.layout
+        self.shape = droplet.shape
+        lofter = droplet.lofter
+        m, n = droplet.shape
+        s = droplet.surface
+        (u0, u1), (v0, v1) = s.domain_u, s.domain_v
+        self.u = np.linspace(u0, u1, (m - 1) * self.resolution + 1)
+        if self.layout == "polar":
+            self.v = np.linspace(v0, v1, n * self.resolution, endpoint=False)
+        else:
+            self.v = np.linspace(v0, v1, (n - 1) * self.resolution + 1)
+        p = droplet.degree
+        self.Bu = basis_matrices(p, lofter.knots_u, self.u, 2)
+        self.Bv = basis_matrices(p, lofter.knots_v, self.v, 2, fold=n if lofter.periodic_v else None)
+        Nu, Nv = self.u.size, self.v.size
+        if self.layout == "polar":
+            ring = np.arange(Nv)
+            self.triangles = np.stack([np.zeros(Nv, int), 1 + ring, 1 + (ring + 1) % Nv], axis=-1)
+            self.quads = _grid_faces(Nu - 1, Nv, closed=True, offset=1)
+        else:
+            self.triangles = np.zeros((0, 3), dtype=int)
+            self.quads = _grid_faces(Nu, Nv, closed=False)
+
+    @property
+    def vertex_count(self) -> int:
+        Nu, Nv = self.u.size, self.v.size
+        return 1 + (Nu - 1) * Nv if self.layout == "polar" else Nu * Nv
+
+    def update(self, droplet: Droplet) -> SurfaceMesh:
+        """The mesh of ``droplet`` (same lofting as at construction)."""
+        if droplet.shape != self.shape or droplet.layout != self.layout:
+            raise ValueError("droplet: the tessellator was built for another grid; build a new one")
+        P = droplet.lofter.control_points(droplet.points)
+        nu, nv = P.shape[:2]
+        flat = P.reshape(nu, nv * 3)
+        T = [(self.Bu[k] @ flat).reshape(-1, nv, 3) for k in range(3)]
+        d = np.zeros((self.u.size, self.v.size, 3, 3, 3))
+        for k, l in _PAIRS:
+            d[:, :, k, l] = np.einsum("inc,jn->ijc", T[k], self.Bv[l])
+        normal = unit(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            curv = curvature_from_derivatives(d, normal)
+        fields = [d[..., 0, 0, :], normal, curv.mean, curv.gaussian, curv.k1, curv.k2]
+        if self.layout == "polar":  # one apex vertex, with the surface's limit normal and curvature
+            s = droplet.surface
+            apex_n = s.normal(0.0, self.v[:1])[0]
+            apex_c = s.curvature(0.0, self.v[:1])
+            apex = [d[0, 0, 0, 0], apex_n, apex_c.mean[0], apex_c.gaussian[0], apex_c.k1[0], apex_c.k2[0]]
+            fields = [np.concatenate([np.asarray(a)[None], f[1:].reshape((-1,) + f.shape[2:])])
+                      for a, f in zip(apex, fields)]
+        else:
+            fields = [f.reshape((-1,) + f.shape[2:]) for f in fields]
+        pos, nrm, H, K, k1, k2 = fields
+        return SurfaceMesh(pos, self.quads, self.triangles, nrm, H, K, k1, k2)
+
+
+def tessellate(droplet: Droplet, resolution: int = 4) -> SurfaceMesh:
+    """One-off mesh of a droplet (use a Tessellator to update the same grid repeatedly)."""
+    return Tessellator(droplet, resolution).update(droplet)
+
+
+@dataclass
+class ControlGrid:
+    """The data points as a mesh: vertices (K, 3), edges (E, 2), and the grid index (i, j) of each
+    vertex (the apex of a polar grid is one vertex standing for its whole row)."""
+    vertices: np.ndarray
+    edges: np.ndarray
+    grid_index: np.ndarray
+
+
+def control_grid(droplet: Droplet) -> ControlGrid:
+    m, n = droplet.shape
+    if droplet.layout == "polar":
+        verts = np.concatenate([droplet.points[:1, 0], droplet.points[1:].reshape(-1, 3)])
+        index = np.concatenate([[[0, 0]], np.stack(np.meshgrid(np.arange(1, m), np.arange(n), indexing="ij"),
+                                                    axis=-1).reshape(-1, 2)])
+        ring = np.arange(n)
+        vid = lambda i, j: 1 + (i - 1) * n + j
+        spokes = np.stack([np.zeros(n, int), vid(1, ring)], axis=-1)
+        i, j = np.meshgrid(np.arange(1, m - 1), ring, indexing="ij")
+        meridians = np.stack([vid(i, j), vid(i + 1, j)], axis=-1).reshape(-1, 2)
+        i, j = np.meshgrid(np.arange(1, m), ring, indexing="ij")
+        rings = np.stack([vid(i, j), vid(i, (j + 1) % n)], axis=-1).reshape(-1, 2)
+        edges = np.concatenate([spokes, meridians, rings])
+    else:
+        verts = droplet.points.reshape(-1, 3)
+        index = np.stack(np.meshgrid(np.arange(m), np.arange(n), indexing="ij"), axis=-1).reshape(-1, 2)
+        i, j = np.meshgrid(np.arange(m - 1), np.arange(n), indexing="ij")
+        down = np.stack([i * n + j, (i + 1) * n + j], axis=-1).reshape(-1, 2)
+        i, j = np.meshgrid(np.arange(m), np.arange(n - 1), indexing="ij")
+        across = np.stack([i * n + j, i * n + j + 1], axis=-1).reshape(-1, 2)
+        edges = np.concatenate([down, across])
+    return ControlGrid(np.array(verts), edges, index)
+
+
+def points_from_control_grid(droplet: Droplet, vertices) -> np.ndarray:
+    """Data points (m, n, 3) from (moved) control-grid vertices in :func:`control_grid` order."""
+    grid = control_grid(droplet)
+    verts = np.asarray(vertices, dtype=float)
+    if verts.shape != grid.vertices.shape:
+        raise ValueError(f"vertices must have shape {grid.vertices.shape} (the control grid's), got {verts.shape}")
+    points = np.empty(droplet.shape + (3,))
+    points[grid.grid_index[:, 0], grid.grid_index[:, 1]] = verts
+    if droplet.layout == "polar":
+        points[0] = verts[0]
+    return points
