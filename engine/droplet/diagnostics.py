@@ -81,6 +81,16 @@ def contact_angles(surface: NurbsSurface, layout: str, v_or_samples) -> np.ndarr
     return np.arctan2(np.hypot(n[..., 0], n[..., 1]), n[..., 2])
 
 
+def contact_angles_at_points(droplet: Droplet) -> np.ndarray:
+    """Contact angles (radians) at the contact-line data points: the cheap per-step number."""
+    u, v = droplet.params
+    if droplet.layout == "polar":
+        return contact_angles(droplet.surface, "polar", v)
+    mask = droplet.contact_mask
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    return contact_angles(droplet.surface, "square", (uu[mask], vv[mask]))
+
+
 def _apex_height(surface: NurbsSurface) -> float:
     """Highest z of the surface: best point of a fine grid, polished by Newton on grad z = 0."""
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v

@@ -50,15 +50,37 @@ def _deviation(frac: np.ndarray, target: np.ndarray, closed: bool) -> float:
     return float(np.max(np.abs(frac - target) / local))
 
 
+def _azimuth(points: np.ndarray, center: np.ndarray) -> np.ndarray:
+    return np.arctan2(points[..., 1] - center[1], points[..., 0] - center[0])
+
+
+def base_center(droplet: Droplet) -> np.ndarray:
+    """Mean (x, y) of the contact-line points: the axis the polar grid's rows turn around."""
+    return droplet.points[droplet.contact_mask][:, :2].mean(axis=0)
+
+
+def _twist(droplet: Droplet) -> float:
+    """How far each ring of a polar grid is turned against the contact line, in azimuth steps.
+
+    Arc-length fractions along a ring do not see a ring turned as a whole, yet a turned ring next to
+    the contact line shears the last row of patches and spoils the contact angle.
+    """
+    m, n = droplet.shape
+    phi = _azimuth(droplet.points[1:, 0], base_center(droplet))
+    turn = (phi - phi[-1] + np.pi) % (2 * np.pi) - np.pi
+    return float(np.abs(turn).max() * n / (2 * np.pi))
+
+
 def grid_quality(droplet: Droplet) -> float:
     """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
     tu, tv = target_fractions(droplet)
     pts = droplet.points
     meridians = np.swapaxes(pts, 0, 1)  # (n, m, 3): along u
-    rows = pts[1:] if droplet.layout == "polar" else pts
+    polar = droplet.layout == "polar"
+    rows = pts[1:] if polar else pts
     du = _deviation(_fractions(meridians, False), tu, False)
-    dv = _deviation(_fractions(rows, droplet.layout == "polar"), tv, droplet.layout == "polar")
-    return max(du, dv)
+    dv = _deviation(_fractions(rows, polar), tv, polar)
+    return max(du, dv, _twist(droplet) if polar else 0.0)
 
 
 def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool) -> np.ndarray:
@@ -76,10 +98,13 @@ def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool)
     return pts
 
 
-def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, closed: bool) -> np.ndarray:
+def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, closed: bool,
+                          anchor: tuple | None = None) -> np.ndarray:
     """New points at target arc-length fractions along the v iso-curves of the given data rows.
 
-    A closed row keeps its first point where it is: fractions are counted from that point.
+    Fractions along a closed row are counted from the point at azimuth ``anchor = (angle, center)``
+    around the vertical axis through ``center``, so that all rings start on the meridian of the
+    first contact-line point and the grid is not twisted.
     """
     surface = droplet.surface
     n = droplet.shape[1]
@@ -87,10 +112,19 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     fine = np.linspace(lo, hi, _FINE * n + 1)
     pts = np.array(droplet.points)
     ui = droplet.params[0][rows]
-    frac = _fractions(surface.evaluate_grid(ui, fine), closed=False)  # (r, F)
+    curves = surface.evaluate_grid(ui, fine)  # (r, F, 3)
+    frac = _fractions(curves, closed=False)  # (r, F)
     v_new = np.empty((len(ui), target.size))
     for k in range(len(ui)):
-        offset = np.interp(droplet.params[1][0], fine, frac[k]) if closed else 0.0
+        offset = 0.0
+        if closed:
+            angle, center = anchor
+            turn = (_azimuth(curves[k], center) - angle + np.pi) % (2 * np.pi) - np.pi
+            crossing = np.flatnonzero((turn[:-1] <= 0) & (turn[1:] > 0) & (turn[1:] - turn[:-1] < np.pi))
+            if crossing.size:
+                c = crossing[0]
+                w = -turn[c] / (turn[c + 1] - turn[c])
+                offset = (1 - w) * frac[k, c] + w * frac[k, c + 1]
         v_new[k] = np.interp((target + offset) % 1.0 if closed else target, frac[k], fine)
     pts[rows] = surface.evaluate(np.broadcast_to(ui[:, None], v_new.shape), v_new)
     return pts
@@ -110,7 +144,9 @@ def resample(droplet: Droplet) -> Droplet:
     m = droplet.shape[0]
     if polar:
         rows = slice(1, m - 1 if pinned else m)
-        pts = _redistribute_along_v(step1, tv, rows, closed=True)
+        center = base_center(step1)
+        anchor = (float(_azimuth(step1.points[-1, 0], center)), center)
+        pts = _redistribute_along_v(step1, tv, rows, closed=True, anchor=anchor)
     else:
         pts = _redistribute_along_v(step1, tv, slice(1, m - 1), closed=False)
         if pinned:

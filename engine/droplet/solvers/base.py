@@ -12,7 +12,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..diagnostics import Diagnostics, contact_angles, diagnose
+from ..diagnostics import Diagnostics, contact_angles_at_points, diagnose
 from ..model import Droplet
 
 
@@ -98,7 +98,6 @@ class Stepper:
     def _record(self, residual: float) -> StepRecord:
         energy, volume = self._energy_volume()
         target = self.state.physics.volume
-        angle = float(np.degrees(np.mean(contact_angles(self.state.surface, self.state.layout,
-                                                        self.state.params[1]))))
+        angle = float(np.degrees(np.mean(contact_angles_at_points(self.state))))
         return StepRecord(self.steps, energy, volume, (volume - target) / target, angle, float(residual),
                           self.wall_s)

@@ -37,6 +37,8 @@ _REBASE_FRACTION = 1.0   # re-base once some point moved this fraction of the sp
 _RESAMPLE_QUALITY = 0.25  # resample once a point is this fraction of a spacing off its target
 _FINAL_QUALITY = 0.03    # at convergence points must be this close to their targets, else resample
 _FINAL_RESAMPLES = 4
+_BELOW_FRACTION = 0.01   # the surface may dip this fraction of the spacing below z = 0 (spline wiggle)
+_RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 
 
@@ -57,9 +59,12 @@ class EquilibriumSolver(Stepper):
         self.points_per_span = points_per_span
         self.rebases = 0
         self.resamples = 0
+        self.rejected_resamples = 0
+        self._resample_quality = _RESAMPLE_QUALITY
         self._final_resamples = 0
         self._metric_age = 0
         self.metric: Metric | None = None
+        self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
 
@@ -114,7 +119,10 @@ class EquilibriumSolver(Stepper):
         nu, nv = P.shape[:2]
         rows = (lofter.collocation_u.matrix @ P.reshape(nu, -1)).reshape(nu, nv, 3)
         cols = lofter.collocation_v.matrix @ np.swapaxes(rows, 0, 1).reshape(nv, -1)
-        self.state = self.state.with_points(np.swapaxes(cols.reshape(nv, nu, 3), 0, 1))
+        points = np.swapaxes(cols.reshape(nv, nu, 3), 0, 1)
+        if self._line is not None:  # a pinned line stays exactly where it was, not just to rounding
+            points[self.state.contact_mask] = self._line
+        self.state = self.state.with_points(points)
 
     # -------------------------------------------------------------- quasi-Newton
     def _apply_inverse(self, G: np.ndarray) -> np.ndarray:
@@ -132,6 +140,32 @@ class EquilibriumSolver(Stepper):
         return R
 
     def _advance(self) -> float:
+        residual, status = self._iterate()
+        if status == "converged":
+            if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
+                self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
+                self._try_resample()
+            else:
+                self._finish(True, f"converged: residual {residual:.1e} < tol {self.tol:.0e}")
+        elif status == "below":
+            self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
+                                "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
+        elif status == "stuck":
+            self._finish(residual < 1e3 * self.tol,
+                         f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
+        elif status == "stepped":
+            if grid_quality(self.state) > self._resample_quality:
+                self._try_resample()
+            elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
+                self._rebase(metric=False)
+        return residual
+
+    def _iterate(self) -> tuple[float, str]:
+        """One constrained quasi-Newton iteration: (residual, status).
+
+        status: "converged" (nothing done), "stepped", "retry" (the memory or metric was reset),
+        "below" (every step would sink the liquid into the substrate) or "stuck".
+        """
         g = self.dofs.pull_back(self.eval.grad_energy)
         a = self.dofs.pull_back(self.eval.grad_volume)
         Hg, Ha = self._apply_inverse(np.stack([g, a], axis=1)).T
@@ -141,44 +175,34 @@ class EquilibriumSolver(Stepper):
         energy = self.eval.energy
         residual = float(np.sqrt(max(-slope, 0.0) / max(abs(energy), 1e-300)))
         if residual < self.tol:
-            if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
-                self._final_resamples += 1  # converged on a drifted grid: redistribute and go on
-                self._resample()
-            else:
-                self._finish(True, f"converged: residual {residual:.1e} < tol {self.tol:.0e}")
-            return residual
+            return residual, "converged"
         if slope >= 0:  # the memory gave an ascent direction: drop it, take the plain metric step
             self.pairs.clear()
-            return self._advance()
+            return residual, "retry"
         Dp = self.dofs.displacement(p, self.P.shape)
         fields_p = self.model.fields(Dp)
         step = min(1.0, _STEP_FRACTION * self.spacing / max(np.abs(p).max(), 1e-300))
         below = False
+        floor = min(-_BELOW_FRACTION * self.spacing, float(self.fields.S[:, 2].min()))
         for _ in range(_MAX_HALVINGS):
             trial_fields = self.fields.plus(fields_p, step)
             t = self._restoring_offset(trial_fields)
             if np.isfinite(t):
                 P = self.P + step * Dp + t * self.D
                 trial_fields = trial_fields.plus(self.fields_D, t)
-                if trial_fields.S[:, 2].min() < -1e-9 * self.spacing:  # liquid below the substrate
+                if trial_fields.S[:, 2].min() < floor:  # the liquid would sink into the substrate
                     below = True
                     step *= 0.5
                     continue
                 trial = self.model.evaluate(P, self.state.physics, fields=trial_fields)
                 if np.isfinite(trial.energy) and trial.energy <= energy + _ARMIJO * step * slope:
                     self._accept(P, trial_fields, self.w + step * p + t * self.h, trial, g, a, lam)
-                    return residual
+                    return residual, "stepped"
             step *= 0.5
         if self.pairs or self._metric_age > 0:  # retry with fresh memory and metric before giving up
             self._rebase(metric=True)
-            return residual
-        if below:
-            self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
-                                "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
-        else:
-            self._finish(residual < 1e3 * self.tol,
-                         f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
-        return residual
+            return residual, "retry"
+        return residual, "below" if below else "stuck"
 
     def _accept(self, P: np.ndarray, fields: Fields, w_new: np.ndarray, ev: Evaluation,
                 g_old: np.ndarray, a_old: np.ndarray, lam: float) -> None:
@@ -189,17 +213,33 @@ class EquilibriumSolver(Stepper):
         if sy > 1e-12 * np.linalg.norm(s) * np.linalg.norm(y):
             self.pairs.append((s, y, 1.0 / sy))
         self._set_state(P, fields, w_new, ev)
-        if grid_quality(self.state) > _RESAMPLE_QUALITY:
-            self._resample()
-        elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
-            self._rebase(metric=False)
 
-    def _resample(self) -> None:
-        """Redistribute the data points on the current surface, then restore the volume exactly."""
+    def _try_resample(self) -> None:
+        """Redistribute the data points on the current surface and keep the new grid only if it pays.
+
+        The redistributed grid is interpolated again, which changes the shape slightly; it is kept
+        once a few iterations on it bring the energy below where it was (a better discretisation),
+        otherwise the solver returns to the old grid exactly and resamples less eagerly. Either way
+        the reported energy never increases.
+        """
+        saved = dict(self.__dict__, pairs=deque(self.pairs, maxlen=self.memory))
+        before = self.eval.energy
         self.resamples += 1
         self._metric_age += 1
         self._adopt(resample(self.state))
         self._restore_volume()
+        for _ in range(_RESAMPLE_TRIAL):
+            if self.eval.energy <= before:
+                return
+            _, status = self._iterate()
+            if status in ("converged", "below", "stuck"):
+                break
+        if self.eval.energy > before:
+            counters = (self.resamples, self.rebases, self._final_resamples)
+            self.__dict__.update(saved)
+            self.resamples, self.rebases, self._final_resamples = counters
+            self.rejected_resamples += 1
+            self._resample_quality *= 2.0
 
     def _energy_volume(self) -> tuple[float, float]:
         return self.eval.energy, self.eval.volume

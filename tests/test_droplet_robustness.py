@@ -1,0 +1,83 @@
+"""Hard cases converge or stop with a clear message; nothing turns into NaN (issue 3, section 4)."""
+import math
+
+import numpy as np
+import pytest
+
+from engine.droplet import diagnose, make_solver, quartic_dome, spherical_cap
+from reference_solutions import free_cap_minimiser
+
+
+def finite_history(solver):
+    return all(math.isfinite(v) for r in solver.history for v in r.as_dict().values())
+
+
+@pytest.mark.parametrize("young", [10.0, 170.0])
+def test_extreme_young_angles(young):
+    ref = free_cap_minimiser(1.0, young)
+    solver = make_solver(spherical_cap(24, volume=1.0, contact_line="free", young_angle=young)).run()
+    assert solver.converged, solver.message
+    d = solver.diagnostics
+    assert abs(d.contact_angle_deg["mean"] - young) < 0.05
+    assert abs(d.base_radius["mean"] - ref["a"]) < 1e-3 * ref["a"]
+    assert finite_history(solver)
+
+
+@pytest.mark.parametrize("volume", [1e-6, 1e3])
+def test_tiny_and_large_volumes_scale(volume):
+    ref = free_cap_minimiser(volume, 60.0)
+    solver = make_solver(spherical_cap(20, volume=volume, contact_line="free", young_angle=60.0)).run()
+    assert solver.converged, solver.message
+    d = solver.diagnostics
+    assert abs(d.base_radius["mean"] / ref["a"] - 1) < 1e-4
+    assert abs(d.volume_rel_error) < 1e-9
+
+
+def test_puddle_under_strong_gravity():
+    """G = 10: a puddle much wider than high; the height tends to 2 l_c sin(theta/2) for large drops."""
+    solver = make_solver(spherical_cap(24, volume=20.0, contact_line="free", young_angle=90.0, gravity=10.0)).run()
+    assert solver.converged, solver.message
+    d = solver.diagnostics
+    puddle = 2 / np.sqrt(10.0) * np.sin(np.radians(45.0))
+    assert d.base_radius["mean"] > 5 * d.apex_height
+    assert abs(d.apex_height - puddle) < 0.05 * puddle
+    assert finite_history(solver)
+
+
+def test_pinned_drop_that_would_spill_stops_with_a_message():
+    solver = make_solver(spherical_cap(24, volume=4.18879, gravity=10.0)).run()
+    assert solver.done and not solver.converged
+    assert "180 deg" in solver.message
+    assert finite_history(solver)
+    assert abs(solver.diagnostics.volume_rel_error) < 1e-9
+
+
+def test_dome_over_a_square_keeps_its_volume_and_settles():
+    """The report's quartic dome, pinned on its square: volume held every step, the energy falls to
+    a value two grids agree on, and 2H + G z becomes uniform except near the square's corners
+    (where the capillary surface is singular)."""
+    results = []
+    for grid in (12, 16):
+        drop = quartic_dome(grid)
+        start = diagnose(drop)
+        solver = make_solver(drop).run()
+        assert solver.converged, solver.message
+        energies = np.array([r.energy for r in solver.history])
+        assert np.all(np.diff(energies) <= 1e-12 * energies[0])
+        assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-10
+        d = solver.diagnostics
+        assert d.young_laplace["rms"] < start.young_laplace["rms"] / 10
+        mask = drop.contact_mask
+        assert np.array_equal(solver.state.points[mask], drop.points[mask])  # the pinned square is kept
+        results.append(d)
+    assert abs(results[0].energy / results[1].energy - 1) < 1e-5
+    assert abs(results[0].apex_height / results[1].apex_height - 1) < 1e-4
+
+
+@pytest.mark.slow
+def test_ten_thousand_steps_stay_finite_and_keep_the_volume():
+    drop = spherical_cap(10, base_radius=1.0, volume=1.0)
+    solver = make_solver(drop, "seed", max_steps=10_000, patience=20_000, tol=1e-12).run()
+    assert solver.steps == 10_000
+    assert finite_history(solver)
+    assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-9
