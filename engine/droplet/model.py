@@ -88,7 +88,7 @@ class Droplet:
         self.degree = check_degree(degree, "degree")
         if self.degree > min(m, n) - 1:
             raise ValueError(f"degree must be between 1 and {min(m, n) - 1} for a {m} x {n} grid, got {degree}")
-        if self.layout == "polar":
+        if self.layout == "polar" and np.ptp(pts[0], axis=0).max() > 0:
             pts[0] = pts[0].mean(axis=0)  # one apex, exactly collapsed
         pts[self.contact_mask_for(m, n), 2] = 0.0  # contact line exactly on the substrate
         pts.setflags(write=False)

@@ -1,0 +1,134 @@
+"""The droplet model: starting shapes, perturbations, diagnostics, meshes and saved state."""
+import json
+
+import numpy as np
+import pytest
+
+from engine.droplet import (bump_perturbation, control_grid, diagnose, droplet_from_json, droplet_to_json,
+                            move_points, move_selected, points_from_control_grid, quartic_dome,
+                            random_perturbation, resample, spherical_cap, surface_from_dict, surface_to_dict,
+                            tessellate)
+from reference_solutions import cap_of_volume_angle
+
+
+@pytest.mark.parametrize("angle", [30.0, 90.0, 140.0])
+def test_spherical_cap_diagnostics_match_the_closed_form(angle):
+    a, h, R = cap_of_volume_angle(1.0, angle)
+    d = diagnose(spherical_cap(48, volume=1.0, contact_angle=angle))
+    assert abs(d.volume - 1.0) < 1e-5  # interpolation error of the lofted cap
+    assert abs(d.apex_height - h) < 1e-6 * h
+    assert abs(d.base_radius["mean"] - a) < 1e-6 * a
+    assert abs(d.contact_angle_deg["mean"] - angle) < 1e-2
+    assert abs(d.mean_curvature["mean"] - 1 / R) < 1e-3 / R
+    assert abs(d.area_lv - 2 * np.pi * R * h) < 1e-4 * R * h
+    assert abs(d.area_sl - np.pi * a * a) < 2e-6 * a * a  # the 48-point periodic spline circle
+
+
+def test_caps_above_ninety_degrees_overhang_their_base():
+    drop = spherical_cap(32, volume=1.0, contact_angle=150.0)
+    radius = np.hypot(drop.points[..., 0], drop.points[..., 1])
+    assert radius.max() > radius[-1].max() * 1.5
+
+
+def test_diagnostic_volume_equals_the_surface_volume():
+    drop = bump_perturbation(spherical_cap(20), 0.1, 0.3)
+    assert abs(diagnose(drop).volume - drop.surface.volume()) < 1e-13
+
+
+def test_perturbations_keep_the_contact_line_on_the_substrate():
+    pinned = spherical_cap(20)
+    for moved in (random_perturbation(pinned, 0.05, seed=3), bump_perturbation(pinned, 0.1, 0.5),
+                  move_points(pinned, np.full(pinned.shape, 0.02))):
+        mask = pinned.contact_mask
+        assert np.array_equal(moved.points[mask], pinned.points[mask])  # pinned: not moved at all
+        assert not np.allclose(moved.points, pinned.points)
+    free = spherical_cap(20, contact_line="free")
+    moved = move_points(free, np.full(free.shape, 0.02))
+    line = moved.points[free.contact_mask]
+    assert np.all(line[:, 2] == 0.0)
+    assert np.allclose(np.hypot(line[:, 0], line[:, 1]), 1.02)  # outward in the substrate plane
+
+
+def test_perturbation_moves_along_the_normal_and_relofts_through_the_points():
+    drop = spherical_cap(20)
+    moved = move_selected(drop, [(10, 3)], 0.05)
+    delta = moved.points - drop.points
+    assert np.count_nonzero(np.linalg.norm(delta, axis=-1)) == 1
+    n = drop.surface.normal(drop.params[0][10], drop.params[1][3])
+    assert np.allclose(delta[10, 3], 0.05 * n)
+    u, v = moved.params
+    assert np.allclose(moved.surface.evaluate(u[:, None], v[None, :]), moved.points, atol=1e-12)
+
+
+def test_random_perturbation_count_and_seed():
+    drop = spherical_cap(16)
+    a = random_perturbation(drop, 0.03, count=5, seed=7)
+    b = random_perturbation(drop, 0.03, count=5, seed=7)
+    assert np.array_equal(a.points, b.points)
+    assert np.count_nonzero(np.linalg.norm(a.points - drop.points, axis=-1)) == 5
+
+
+def test_tessellation_lies_on_the_surface_and_shows_its_curvature():
+    drop = spherical_cap(16)
+    mesh = tessellate(drop, 3)
+    assert np.abs(np.linalg.norm(mesh.vertices, axis=1) - 1).max() < 1e-4
+    assert np.abs(mesh.mean - 1).max() < 1e-2 and np.abs(mesh.gaussian - 1).max() < 2e-2
+    v, q = mesh.vertices, mesh.quads
+    face_normal = np.cross(v[q[:, 1]] - v[q[:, 0]], v[q[:, 3]] - v[q[:, 0]])
+    assert np.all(np.einsum("ij,ij->i", face_normal, mesh.normals[q[:, 0]]) > 0)  # faces point outward
+    assert mesh.vertices.shape[0] == 1 + 15 * 3 * 16 * 3
+
+
+def test_control_grid_round_trip():
+    for drop in (spherical_cap(12), quartic_dome(10)):
+        grid = control_grid(drop)
+        assert np.array_equal(points_from_control_grid(drop, grid.vertices), drop.points)
+        assert grid.edges.max() < len(grid.vertices)
+
+
+def test_state_survives_json_and_damage_is_reported():
+    drop = bump_perturbation(spherical_cap(12, contact_line="free", young_angle=70.0, gravity=0.5), 0.05, 0.3)
+    again = droplet_from_json(droplet_to_json(drop))
+    assert np.array_equal(again.points, drop.points)
+    assert np.array_equal(again.surface.control_points, drop.surface.control_points)
+    assert again.physics == drop.physics
+    data = json.loads(droplet_to_json(drop))
+    for damage, word in [(lambda d: d.pop("points"), "points"), (lambda d: d.update(layout="hex"), "layout"),
+                         (lambda d: d["physics"].update(young_angle=500), "young_angle"),
+                         (lambda d: d.update(params_u=[0, 1]), "params_u"), (lambda d: d.update(format="x"), "state")]:
+        broken = json.loads(json.dumps(data))
+        damage(broken)
+        with pytest.raises(ValueError, match=word):
+            droplet_from_json(json.dumps(broken))
+    with pytest.raises(ValueError, match="JSON"):
+        droplet_from_json("{not json")
+
+
+def test_nurbs_export_round_trip():
+    surface = spherical_cap(12).surface
+    again = surface_from_dict(json.loads(json.dumps(surface_to_dict(surface))))
+    u, v = np.linspace(0, 1, 7), np.linspace(0, 1, 9)
+    assert np.allclose(again.evaluate_grid(u, v), surface.evaluate_grid(u, v), atol=1e-14)
+
+
+def test_resampling_restores_the_target_spacing_and_keeps_a_pinned_line():
+    drop = spherical_cap(20)
+    skewed = drop.with_points(drop.points * np.array([1.0, 1.0, 1.0]))
+    rng = np.random.default_rng(0)
+    shifted = skewed.points.copy()
+    shifted[1:-1] += 0.002 * rng.normal(size=shifted[1:-1].shape)  # jitter the interior points
+    jittered = drop.with_points(shifted)
+    from engine.droplet import grid_quality
+    again = resample(jittered)
+    assert grid_quality(again) < grid_quality(jittered) / 3
+    assert np.array_equal(again.points[drop.contact_mask], drop.points[drop.contact_mask])
+
+
+@pytest.mark.parametrize("bad, word", [
+    (dict(volume=-1.0), "volume"), (dict(young_angle=0.0), "young_angle"), (dict(gravity=1e9), "gravity"),
+    (dict(contact_line="loose"), "contact_line"), (dict(grid=3), "rows"), (dict(degree=40), "degree"),
+    (dict(base_radius=1.0, volume=1.0, contact_angle=30.0), "disagree"),
+])
+def test_bad_droplet_parameters(bad, word):
+    with pytest.raises(ValueError, match=word):
+        spherical_cap(**bad)
