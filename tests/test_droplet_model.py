@@ -21,7 +21,7 @@ def test_spherical_cap_diagnostics_match_the_closed_form(angle):
     assert abs(d.contact_angle_deg["mean"] - angle) < 1e-2
     assert abs(d.mean_curvature["mean"] - 1 / R) < 1e-3 / R
     assert abs(d.area_lv - 2 * np.pi * R * h) < 1e-4 * R * h
-    assert abs(d.area_sl - np.pi * a * a) < 2e-6 * a * a  # the 48-point periodic spline circle
+    assert abs(d.area_sl / (np.pi * a * a) - 1) < 2e-6  # the 48-point periodic spline circle
 
 
 def test_caps_above_ninety_degrees_overhang_their_base():
