@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from engine import grids
-from engine.geometry import curvature_from_derivatives, curvature_from_normal_sections, raw_normal, unit
+from engine.geometry import (curvature_from_derivatives, curvature_from_forms, curvature_from_normal_sections,
+                             raw_normal, unit)
 from engine.loft import Lofter, interpolate_curve, interpolate_surface, row_parameters
 from engine.nurbs import (NurbsCurve, NurbsSurface, averaged, basis_functions, basis_matrices, clamped_uniform,
                           find_span, periodic)
@@ -189,6 +190,8 @@ CASES = [
     # differential geometry helpers
     (lambda: curvature_from_derivatives(np.zeros((2, 2, 3)), np.zeros(3)), "d"),
     (lambda: curvature_from_derivatives(np.zeros((3, 3, 3)), np.zeros(2)), "normal"),
+    (lambda: curvature_from_forms(*[np.zeros((3, 4))] * 4, np.zeros((4, 3)), np.zeros((3, 4))), "svv"),
+    (lambda: curvature_from_forms(*[np.zeros((3, 4))] * 5, [1.0, 0, 0]), "normal"),
     (lambda: raw_normal(np.zeros((1, 1, 3))), "d"),
     (lambda: unit("x"), "vectors"),
     (lambda: curvature_from_normal_sections(np.zeros(3), np.zeros((2, 3)), np.zeros((2, 3))), "tangents"),

@@ -61,6 +61,22 @@ def test_sphere_limit_normals_at_poles_are_exact():
         assert np.linalg.norm(np.cross(d[1, 0], d[0, 1])) < 1e-12 * R * R
 
 
+def test_sphere_curvature_next_to_the_poles():
+    """Within 1e-3 .. 1e-14 of a pole the parameterisation degenerates (Sv ~ distance): K, H and the
+    normal must stay exact to 1e-9, on both evaluation paths (raw evaluation loses ~1e-16 / t^2)."""
+    s = sphere(2.0)
+    t = np.array([1e-3, 1e-5, 1e-7, 1e-8, 1e-10, 1e-12, 1e-14])
+    u = np.concatenate([t, 1 - t])
+    v = np.linspace(0.0, 1.0, 29)
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    for c in (s.curvature_grid(u, v), s.curvature(uu, vv)):
+        np.testing.assert_allclose(c.gaussian, 0.25, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(c.mean, 0.5, rtol=0, atol=1e-9)
+    x = s.evaluate_grid(u, v)
+    np.testing.assert_allclose(s.normal_grid(u, v), x / 2.0, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(s.normal(uu, vv), x / 2.0, rtol=0, atol=1e-12)
+
+
 # ---------------------------------------------------------------- torus
 @pytest.mark.parametrize("R, r", [(3.0, 1.0), (2.0, 1.5)])
 def test_torus_curvature_closed_forms(R, r):

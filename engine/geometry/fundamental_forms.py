@@ -72,13 +72,27 @@ def curvature_from_derivatives(d: np.ndarray, normal: np.ndarray) -> SurfaceCurv
     """Gaussian, mean and principal curvatures from first and second fundamental forms."""
     d = _table(d, 2)
     normal = _vectors(normal, "normal")
-    su, sv = d[..., 1, 0, :], d[..., 0, 1, :]
-    E = np.einsum("...i,...i", su, su)
-    F = np.einsum("...i,...i", su, sv)
-    G = np.einsum("...i,...i", sv, sv)
-    L = np.einsum("...i,...i", d[..., 2, 0, :], normal)
-    M = np.einsum("...i,...i", d[..., 1, 1, :], normal)
-    N = np.einsum("...i,...i", d[..., 0, 2, :], normal)
+    first = [np.moveaxis(d[..., k, l, :], -1, 0) for k, l in ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2))]
+    return curvature_from_forms(*first, np.moveaxis(normal, -1, 0))
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def curvature_from_forms(su, sv, suu, suv, svv, normal) -> SurfaceCurvature:
+    """Curvatures from the derivatives and unit normal given coordinates FIRST, each of shape (3, ...).
+
+    The per-coordinate layout of the tensor-grid evaluation (engine.nurbs.evaluation): every
+    product is written out per coordinate, on contiguous rows.
+    """
+    named = {"su": su, "sv": sv, "suu": suu, "suv": suv, "svv": svv, "normal": normal}
+    for name, value in named.items():
+        if getattr(value, "ndim", 0) < 1 or value.shape[0] != 3:
+            raise ValueError(f"{name} must be an array of shape (3, ...) (coordinates first), got "
+                             f"{getattr(value, 'shape', type(value).__name__)}")
+    E, F, G = _dot(su, su), _dot(su, sv), _dot(sv, sv)
+    L, M, N = _dot(suu, normal), _dot(suv, normal), _dot(svv, normal)
     det = E * G - F * F
     with np.errstate(divide="ignore", invalid="ignore"):
         gaussian = (L * N - M * M) / det

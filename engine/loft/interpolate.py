@@ -32,7 +32,7 @@ def _check_degree_for(degree, n_points: int, name: str) -> int:
 def _drop_closing(points: np.ndarray, axis: int) -> np.ndarray:
     """A closed direction given with its first point repeated at the end: drop the repeat."""
     first, last = np.take(points, 0, axis=axis), np.take(points, -1, axis=axis)
-    scale = max(np.ptp(points.reshape(-1, points.shape[-1]), axis=0).max(), 1e-300)
+    scale = max(np.abs(points - points.reshape(-1, points.shape[-1])[0]).max(), 1e-300)
     if points.shape[axis] > 2 and np.abs(first - last).max() <= 1e-12 * scale:
         return np.delete(points, -1, axis=axis)
     return points

@@ -16,7 +16,8 @@ PARAMETERIZATIONS = ("chord", "centripetal", "uniform")
 def _steps(points: np.ndarray, kind: str, closed: bool) -> np.ndarray:
     """Step lengths between consecutive points along axis -2; shape (..., n - 1), or (..., n) if closed."""
     pts = np.concatenate([points, points[..., :1, :]], axis=-2) if closed else points
-    dist = np.linalg.norm(np.diff(pts, axis=-2), axis=-1)
+    diff = np.diff(pts, axis=-2)
+    dist = np.sqrt(np.einsum("...i,...i", diff, diff))
     if kind == "centripetal":
         return np.sqrt(dist)
     if kind == "uniform":

@@ -136,10 +136,24 @@ def basis_matrices(degree: int, knots, u, order: int = 0, fold: int | None = Non
         cols = cols % fold
         width = fold
     rows = np.broadcast_to(np.arange(u.size)[:, None], cols.shape)
+    # a folded basis narrower than the degree wraps one row onto itself: those entries must add up
+    repeats = fold is not None and fold < p + 1
     if sparse:
-        return [sp.csr_matrix((vals[:, k].ravel(), (rows.ravel(), cols.ravel())), shape=(u.size, width))
-                for k in range(order + 1)]
+        if repeats:
+            return [sp.csr_matrix((vals[:, k].ravel(), (rows.ravel(), cols.ravel())), shape=(u.size, width))
+                    for k in range(order + 1)]
+        # p + 1 entries per row, in ascending columns unless folded: build the CSR arrays directly
+        indptr = np.arange(0, (p + 1) * (u.size + 1), p + 1)
+        out = [sp.csr_matrix((vals[:, k].ravel(), cols.ravel(), indptr), shape=(u.size, width))
+               for k in range(order + 1)]
+        if fold is not None:
+            for m in out:
+                m.sort_indices()
+        return out
     out = np.zeros((order + 1, u.size, width))
     for k in range(order + 1):
-        np.add.at(out[k], (rows, cols), vals[:, k])
+        if repeats:
+            np.add.at(out[k], (rows, cols), vals[:, k])
+        else:
+            out[k][rows, cols] = vals[:, k]
     return out

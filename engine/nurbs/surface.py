@@ -1,23 +1,35 @@
 """NURBS surfaces: evaluation, derivatives, normals, curvature, area and volume.
 
-Two evaluation paths share one result layout:
-- tensor grids (u of shape (Nu, 1) against v of shape (1, Nv), or ``*_grid`` methods): basis
-  matrices and two dense products, B_u @ Pw @ B_v^T, the way splipy and scipy do it;
+Two evaluation paths (engine.nurbs.evaluation) share one result layout:
+- tensor grids (u of shape (Nu, 1) against v of shape (1, Nv), or ``*_grid`` methods): CSR basis
+  matrices and two sparse-times-dense products per derivative, B_u^(k) (P B_v^(l)T), the way
+  splipy and scipy evaluate tensor products;
 - scattered points: gather the (p+1) x (q+1) local control points of each point and contract.
 Neither loops over points in Python.
+
+Near a collapsed edge (a pole, a droplet's apex) every derivative in the collapsing direction is
+a small difference of large control points: evaluated as is, Sv at parameter distance t from the
+edge carries an absolute rounding error ~ 1e-16 |P|, so the normal is wrong by ~1e-16 / t and the
+mean curvature by ~1e-16 / t^2 (13 % on an exact sphere at t = 1e-8). There the net is evaluated
+relative to the collapsed point, which makes those terms exact multiples of t: full relative
+accuracy up to the edge itself.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.fundamental_forms import (SurfaceCurvature, curvature_from_derivatives,
-                                          curvature_from_normal_sections, raw_normal, unit)
-from .basis import _ders_basis, _find_span, basis_matrices
+from ..geometry.fundamental_forms import (SurfaceCurvature, curvature_from_forms,
+                                          curvature_from_normal_sections, raw_normal)
+from . import evaluation as ev
 from .quadrature import integrate_converged, span_rule
 from .rational import homogeneous, surface_quotient
 from .validation import check_degree, check_knots, check_order, check_weights, finite_array
 
 _EDGES = ("u0", "u1", "v0", "v1")
+_SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
+_CENTRE_WINDOW = 0.01  # fraction of the domain next to a collapsed edge evaluated relative to its point
+_FIRST = frozenset({(0, 0), (1, 0), (0, 1)})
+_SECOND = frozenset({(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)})
 
 
 def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -25,7 +37,17 @@ def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return np.broadcast_arrays(u, v)
     except ValueError:
         raise ValueError(f"u and v must broadcast against each other, got shapes {u.shape} and {v.shape}") from None
-_SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product of coordinate-first arrays (3, ...)."""
+    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _unit(n: np.ndarray) -> np.ndarray:
+    """Normalise coordinate-first vectors (3, ...); zero vectors stay zero."""
+    norm = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+    return np.divide(n, norm, out=np.zeros_like(n), where=norm > 0)
 
 
 class NurbsSurface:
@@ -59,7 +81,7 @@ class NurbsSurface:
         self.weights = check_weights(weights, (nu, nv))
         self.periodic_u = bool(periodic_u)
         self.periodic_v = bool(periodic_v)
-        self._Pw = homogeneous(self.control_points, self.weights)
+        self._nets: dict = {}  # evaluation nets, built on first use (see _net)
         self.collapsed_edges = self._find_collapsed_edges()
 
     # ------------------------------------------------------------------ properties
@@ -81,7 +103,7 @@ class NurbsSurface:
     def _find_collapsed_edges(self) -> frozenset:
         """Edges of the domain that the surface maps to a single point (poles, a droplet's apex)."""
         P = self.control_points
-        scale = max(np.ptp(P.reshape(-1, 3), axis=0).max(), 1e-300)
+        scale = max(np.abs(P - P[0, 0]).max(), 1e-300)  # the net's size (np.ptp is 7x slower)
         rows = {"u0": P[0], "u1": P[-1], "v0": P[:, 0], "v1": P[:, -1]}
         return frozenset(name for name, row in rows.items()
                          if np.abs(row - row[0]).max() <= 1e-12 * scale)
@@ -101,6 +123,88 @@ class NurbsSurface:
         v = self._wrap(finite_array(v, "v"), self.domain_v, self.periodic_v, "v")
         return u, v
 
+    # ------------------------------------------------------------------ evaluation kernels
+    def _net(self, edge: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The control net used for evaluation (Cartesian if polynomial, homogeneous if rational),
+        optionally relative to the point a collapsed ``edge`` maps to, with its v-major form."""
+        if edge not in self._nets:
+            P = self.control_points if edge is None else self.control_points - self._edge_point(edge)
+            net = homogeneous(P, self.weights) if self.rational else P
+            self._nets[edge] = (net, ev.v_major(net))
+        return self._nets[edge]
+
+    def _edge_point(self, edge: str) -> np.ndarray:
+        P = self.control_points
+        return {"u0": P[0, 0], "u1": P[-1, 0], "v0": P[0, 0], "v1": P[0, -1]}[edge]
+
+    def _near(self, edge: str, t: np.ndarray) -> np.ndarray:
+        lo, hi = self.domain_u if edge[0] == "u" else self.domain_v
+        at = lo if edge.endswith("0") else hi
+        return np.abs(t - at) <= _CENTRE_WINDOW * (hi - lo)
+
+    def _grid_raw(self, edge, u: np.ndarray, v: np.ndarray, pairs) -> dict:
+        net, net_v = self._net(edge)
+        A = ev.grid_homogeneous(net_v, net.shape, self.degree_u, self.knots_u, self.degree_v, self.knots_v,
+                                u, v, pairs)
+        D = ev.quotient(A) if self.rational else A
+        if edge is not None:
+            D[0, 0] = D[0, 0] + self._edge_point(edge)[:, None, None]
+        return D
+
+    def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs) -> dict:
+        """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
+        evaluated relative to its point."""
+        pairs = ev.closure(pairs)
+        D = self._grid_raw(None, u, v, pairs)
+        for edge in sorted(self.collapsed_edges):
+            along_u = edge[0] == "u"
+            near = self._near(edge, u if along_u else v)
+            if not near.any():
+                continue
+            part = self._grid_raw(edge, u[near], v, pairs) if along_u else self._grid_raw(edge, u, v[near], pairs)
+            for kl, value in part.items():
+                if along_u:
+                    D[kl][:, near] = value
+                else:
+                    D[kl][:, :, near] = value
+        return D
+
+    def _scattered_raw(self, edge, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
+        net, _ = self._net(edge)
+        table = ev.scattered_table(net, self.degree_u, self.knots_u, self.degree_v, self.knots_v, u, v, order)
+        if self.rational:
+            table = surface_quotient(table)
+        if edge is not None:
+            table[:, 0, 0] += self._edge_point(edge)
+        return table
+
+    def _scattered(self, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
+        """Table (N, order + 1, order + 1, 3) at the points (u[i], v[i])."""
+        table = self._scattered_raw(None, u, v, order)
+        for edge in sorted(self.collapsed_edges):
+            near = self._near(edge, u if edge[0] == "u" else v)
+            if near.any():
+                table[near] = self._scattered_raw(edge, u[near], v[near], order)
+        return table
+
+    def _grid(self, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
+        """Table (Nu, Nv, order + 1, order + 1, 3) on the tensor grid u x v (every k, l <= order)."""
+        pairs = [(k, l) for k in range(order + 1) for l in range(order + 1)]
+        return ev.table_from(self._grid_components(u, v, pairs), (u.size, v.size), order)
+
+    def _sample(self, u, v, pairs) -> tuple[dict, np.ndarray, np.ndarray, tuple]:
+        """Derivatives {(k, l): (3,) + shape} for any (u, v) input; tensor-grid inputs take the fast path.
+
+        Returns the components, u and v broadcastable to the query shape, and that shape.
+        """
+        u, v = self._params(u, v)
+        if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
+            return self._grid_components(u[:, 0], v[0], pairs), u, v, (u.shape[0], v.shape[1])
+        ub, vb = _broadcast(u, v)
+        order = max(k + l for k, l in pairs)
+        table = self._scattered(ub.ravel(), vb.ravel(), order)
+        return ev.components(table, ub.shape), u, v, ub.shape
+
     # ------------------------------------------------------------------ derivatives
     def derivatives(self, u, v, order: int = 1) -> np.ndarray:
         """S and its partial derivatives, shape (..., order + 1, order + 1, 3).
@@ -119,48 +223,27 @@ class NurbsSurface:
     def derivatives_grid(self, u, v, order: int = 1) -> np.ndarray:
         """Derivatives on the tensor grid u x v: shape (len(u), len(v), order + 1, order + 1, 3)."""
         order = check_order(order)
-        u, v = self._params(np.atleast_1d(u), np.atleast_1d(v))
-        if u.ndim != 1 or v.ndim != 1:
-            raise ValueError("derivatives_grid: u and v must be 1-D arrays of parameters")
+        u, v = self._grid_params(u, v)
         return self._grid(u, v, order)
 
-    def _grid(self, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
-        Bu = basis_matrices(self.degree_u, self.knots_u, u, order)  # (K, Nu, nu)
-        Bv = basis_matrices(self.degree_v, self.knots_v, v, order)  # (L, Nv, nv)
-        nu, nv = self.control_points.shape[:2]
-        K, Nu, Nv = order + 1, u.size, v.size
-        T = (Bu.reshape(K * Nu, nu) @ self._Pw.reshape(nu, nv * 4)).reshape(K * Nu, nv, 4)
-        A = np.matmul(T.transpose(0, 2, 1).reshape(K * Nu * 4, nv), Bv.reshape(K * Nv, nv).T)
-        Aw = A.reshape(K, Nu, 4, K, Nv).transpose(1, 4, 0, 3, 2)  # (Nu, Nv, K, L, 4)
-        return self._cartesian(Aw)
-
-    def _scattered(self, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
-        p, q = self.degree_u, self.degree_v
-        nu, nv = self.control_points.shape[:2]
-        su = _find_span(p, self.knots_u, nu, u)
-        sv = _find_span(q, self.knots_v, nv, v)
-        Nu = _ders_basis(p, self.knots_u, su, u, order)
-        Nv = _ders_basis(q, self.knots_v, sv, v, order)
-        iu = su[:, None] - p + np.arange(p + 1)
-        iv = sv[:, None] - q + np.arange(q + 1)
-        local = self._Pw[iu[:, :, None], iv[:, None, :]]  # (N, p + 1, q + 1, 4)
-        Aw = np.einsum("nka,nlb,nabc->nklc", Nu, Nv, local, optimize=True)
-        return self._cartesian(Aw)
-
-    def _cartesian(self, Aw: np.ndarray) -> np.ndarray:
-        if self.weights is None:
-            return Aw[..., :3]
-        return surface_quotient(Aw)
+    def _grid_params(self, u, v) -> tuple[np.ndarray, np.ndarray]:
+        u, v = self._params(np.atleast_1d(u), np.atleast_1d(v))
+        if u.ndim != 1 or v.ndim != 1:
+            raise ValueError(f"u and v of a tensor grid must be 1-D arrays of parameters, got shapes {u.shape} "
+                             f"and {v.shape}")
+        return u, v
 
     def evaluate(self, u, v) -> np.ndarray:
         """Surface points, shape (..., 3)."""
-        return self.derivatives(u, v, 0)[..., 0, 0, :]
+        D, _, _, shape = self._sample(u, v, [(0, 0)])
+        return np.ascontiguousarray(np.moveaxis(D[0, 0], 0, -1))
 
     __call__ = evaluate
 
     def evaluate_grid(self, u, v) -> np.ndarray:
         """Points on the tensor grid u x v, shape (len(u), len(v), 3)."""
-        return self.derivatives_grid(u, v, 0)[..., 0, 0, :]
+        u, v = self._grid_params(u, v)
+        return self.evaluate(u[:, None], v[None, :])
 
     # ------------------------------------------------------------------ normals and curvature
     def _edge_masks(self, u: np.ndarray, v: np.ndarray) -> dict:
@@ -169,36 +252,33 @@ class NurbsSurface:
         return {e: np.broadcast_to(at[e], np.broadcast_shapes(u.shape, v.shape))
                 for e in _EDGES if e in self.collapsed_edges}
 
-    def _normals(self, u: np.ndarray, v: np.ndarray, d: np.ndarray) -> np.ndarray:
-        """Unit normals from derivatives ``d`` (order >= 1), with limits on collapsed edges.
+    def _normals(self, u: np.ndarray, v: np.ndarray, D: dict) -> np.ndarray:
+        """Unit normals (3, ...) from derivatives ``D`` (order >= 1), with limits on collapsed edges.
 
         On an edge u = const that collapses to a point, Sv vanishes identically there and
         Sv ~ (u - u_edge) Suv nearby, so Su x Sv / |Su x Sv| tends to +-(Su x Suv) normalised;
         likewise (Suv x Sv) on a collapsed v edge. The sign keeps the orientation of Su x Sv.
         """
-        n = raw_normal(d)
+        n = _cross(D[1, 0], D[0, 1])
         for edge, mask in self._edge_masks(u, v).items():
             if not mask.any():
                 continue
-            su, sv, suv = d[..., 1, 0, :], d[..., 0, 1, :], d[..., 1, 1, :]
             sign = 1.0 if edge.endswith("0") else -1.0
-            limit = np.cross(su, suv) if edge[0] == "u" else np.cross(suv, sv)
-            n = np.where(mask[..., None], sign * limit, n)
-        return unit(n)
+            limit = _cross(D[1, 0], D[1, 1]) if edge[0] == "u" else _cross(D[1, 1], D[0, 1])
+            n = np.where(mask, sign * limit, n)
+        return _unit(n)
+
+    def _pairs(self, pairs) -> frozenset:
+        """Add Suv when a collapsed edge needs it for its limit normal."""
+        return frozenset(pairs) | ({(1, 1)} if self.collapsed_edges else set())
 
     def normal(self, u, v) -> np.ndarray:
         """Unit normals Su x Sv / |Su x Sv|, shape (..., 3); limit normals on collapsed edges."""
-        u, v = self._params(u, v)
-        if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
-            d = self._grid(u[:, 0], v[0], 1)
-        else:
-            shape = _broadcast(u, v)[0].shape
-            d = self._scattered(np.broadcast_to(u, shape).ravel(), np.broadcast_to(v, shape).ravel(),
-                                1).reshape(shape + (2, 2, 3))
-        return self._normals(u, v, d)
+        D, u, v, _ = self._sample(u, v, self._pairs(_FIRST))
+        return np.ascontiguousarray(np.moveaxis(self._normals(u, v, D), 0, -1))
 
     def normal_grid(self, u, v) -> np.ndarray:
-        u, v = np.atleast_1d(u), np.atleast_1d(v)
+        u, v = self._grid_params(u, v)
         return self.normal(u[:, None], v[None, :])
 
     def curvature(self, u, v) -> SurfaceCurvature:
@@ -208,26 +288,24 @@ class NurbsSurface:
         limit, fitted from the normal curvatures of the iso-curves through the point
         (:func:`~engine.geometry.fundamental_forms.curvature_from_normal_sections`).
         """
-        u, v = self._params(u, v)
-        d = self.derivatives(u, v, 2)
-        shape = d.shape[:-3]
-        n = self._normals(u, v, d)
-        curv = curvature_from_derivatives(d, n)
+        D, u, v, shape = self._sample(u, v, _SECOND)
+        n = self._normals(u, v, D)
+        curv = curvature_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n)
         masks = self._edge_masks(u, v)
         if not any(m.any() for m in masks.values()):
             return curv
-        fields = {k: getattr(curv, k).copy() for k in ("mean", "gaussian")}
+        fields = {k: np.array(getattr(curv, k), copy=True) for k in ("mean", "gaussian")}
         for edge, mask in masks.items():
             if not mask.any():
                 continue
-            limit = self._edge_curvature(edge, n[mask])
+            limit = self._edge_curvature(edge, np.moveaxis(n, 0, -1)[mask])
             fields["mean"][mask] = limit.mean
             fields["gaussian"][mask] = limit.gaussian
         return SurfaceCurvature.from_mean_gaussian(fields["mean"].reshape(shape),
                                                    fields["gaussian"].reshape(shape))
 
     def curvature_grid(self, u, v) -> SurfaceCurvature:
-        u, v = np.atleast_1d(u), np.atleast_1d(v)
+        u, v = self._grid_params(u, v)
         return self.curvature(u[:, None], v[None, :])
 
     def _edge_curvature(self, edge: str, normals: np.ndarray) -> SurfaceCurvature:
