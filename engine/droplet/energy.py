@@ -143,19 +143,23 @@ class EnergyModel:
         Su = (self.Bv0 @ out[1]).reshape(-1, 3, Qu)
         return Fields(S=S, Su=Su, Sv=Sv)
 
-    def _backprop(self, gS: np.ndarray, gSu: np.ndarray, gSv: np.ndarray) -> np.ndarray:
-        """dF/dP from dF/dS, dF/dSu, dF/dSv at the nodes (weights included), each (Qv, 3k, Qu).
+    def _backprop(self, dSu: np.ndarray, dSv: np.ndarray, dSz: np.ndarray) -> np.ndarray:
+        """Gradients of the energy and the volume with respect to P, shape (2, nu, nv, 3).
 
-        k functionals at once (the energy and the volume share every product): returns (k, nu, nv, 3).
+        Inputs (weights included) are the derivatives by the nodal fields, only where non-zero:
+        dSu, dSv of shape (Qv, 5, Qu) hold energy x, y, z and volume x, y (the volume has no z part
+        there); dSz of shape (Qv, 2, Qu) the derivatives by S_z of energy (gravity) and volume.
         """
         nu, nv = self.shape
         Qv, Qu = self.W.shape
-        k = gS.shape[1] // 3
-        V0 = self.Bv0T @ gS.reshape(Qv, -1) + self.Bv1T @ gSv.reshape(Qv, -1)  # (nv, 3k Qu)
-        V1 = self.Bv0T @ gSu.reshape(Qv, -1)
-        to_u = lambda V: V.reshape(nv, 3 * k, Qu).transpose(2, 0, 1).reshape(Qu, nv * 3 * k)
-        out = self.Bu0T @ to_u(V0) + self.Bu1T @ to_u(V1)  # (nu, nv * k * 3)
-        return out.reshape(nu, nv, k, 3).transpose(2, 0, 1, 3)
+        V0 = np.zeros((nv, 6, Qu))
+        V0[:, :5] = (self.Bv1T @ dSv.reshape(Qv, -1)).reshape(nv, 5, Qu)
+        V0[:, 2::3] += (self.Bv0T @ dSz.reshape(Qv, -1)).reshape(nv, 2, Qu)
+        V1 = np.zeros((nv, 6, Qu))
+        V1[:, :5] = (self.Bv0T @ dSu.reshape(Qv, -1)).reshape(nv, 5, Qu)
+        to_u = lambda V: V.transpose(2, 0, 1).reshape(Qu, nv * 6)
+        out = self.Bu0T @ to_u(V0) + self.Bu1T @ to_u(V1)  # (nu, nv * 6)
+        return out.reshape(nu, nv, 2, 3).transpose(2, 0, 1, 3)
 
     def evaluate(self, P: np.ndarray, physics: Physics, gradient: bool = True,
                  fields: Fields | None = None) -> Evaluation:
@@ -169,7 +173,8 @@ class EnergyModel:
         nx, ny, J = yu * zv - zu * yv, zu * xv - xu * zv, xu * yv - xv * yu  # Su x Sv; J = its z
         dA = np.sqrt(nx * nx + ny * ny + J * J)
         z = f.S[:, 2]
-        zJW = z * J * W
+        zW = z * W
+        zJW = zW * J
         area = float(np.sum(W * dA))
         volume = float(np.sum(zJW))
         G = physics.gravity
@@ -180,17 +185,30 @@ class EnergyModel:
             return out
         inv = W / np.where(dA > 0, dA, 1.0)
         mx, my, mz = nx * inv, ny * inv, J * inv  # W * unit normal
-        zW = z * W
-        half = 0.5 * G * z * zW
-        zero = np.zeros_like(z)
-        # components: energy (x, y, z) then volume (x, y, z)
-        # dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0); d|n|/dSu = Sv x n, d|n|/dSv = n x Su
-        gS = np.stack([zero, zero, G * J * zW, zero, zero, J * W], axis=1)
-        gSu = np.stack([yv * mz - zv * my + yv * half, zv * mx - xv * mz - xv * half, xv * my - yv * mx,
-                        yv * zW, -xv * zW, zero], axis=1)
-        gSv = np.stack([my * zu - mz * yu - yu * half, mz * xu - mx * zu + xu * half, mx * yu - my * xu,
-                        -yu * zW, xu * zW, zero], axis=1)
-        grads = self._backprop(gS, gSu, gSv)
+        zWg = zW * (1.0 + 0.5 * G * z)  # volume weight plus the gravity term's
+        # d|n|/dSu = Sv x n, d|n|/dSv = n x Su; dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0)
+        dSu = np.empty((z.shape[0], 5, z.shape[1]))
+        dSv = np.empty_like(dSu)
+        dSu[:, 0] = yv * mz - zv * my
+        dSu[:, 1] = zv * mx - xv * mz
+        dSu[:, 2] = xv * my - yv * mx
+        dSv[:, 0] = my * zu - mz * yu
+        dSv[:, 1] = mz * xu - mx * zu
+        dSv[:, 2] = mx * yu - my * xu
+        np.multiply(yv, zW, out=dSu[:, 3])
+        np.multiply(xv, -zW, out=dSu[:, 4])
+        np.multiply(yu, -zW, out=dSv[:, 3])
+        np.multiply(xu, zW, out=dSv[:, 4])
+        if G:
+            gz = zWg - zW  # 0.5 G z^2 W
+            dSu[:, 0] += yv * gz
+            dSu[:, 1] -= xv * gz
+            dSv[:, 0] -= yu * gz
+            dSv[:, 1] += xu * gz
+        dSz = np.empty((z.shape[0], 2, z.shape[1]))
+        np.multiply(J, G * zW, out=dSz[:, 0])
+        np.multiply(J, W, out=dSz[:, 1])
+        grads = self._backprop(dSu, dSv, dSz)
         out.grad_energy = grads[0] + g_wet
         out.grad_volume = grads[1]
         return out
