@@ -1,0 +1,49 @@
+"""Show a droplet state on its objects, and switch 3D views to attribute colours.
+
+``show`` is what every operator and every modal tick calls after the state changed: tessellate
+(cached basis matrices), write the surface mesh with its curvature attributes and colours, and
+move the control grid's vertices.
+"""
+from __future__ import annotations
+
+import bpy
+
+from . import engine_link, mesh_io, store
+
+
+def show(obj, drop) -> None:
+    """Write ``drop`` to the droplet's surface mesh and its control grid (if it still exists)."""
+    smesh = store.tessellator(obj, drop).update(drop)
+    mesh_io.write_surface(obj, smesh)
+    cage = store.cage_of(obj)
+    if cage is not None:
+        mesh_io.write_cage(cage, engine_link.droplet().control_grid(drop))
+
+
+def use_attribute_colors(context) -> None:
+    """Solid shading with attribute colours in every 3D view of the open windows (all screens in
+    background mode), and for Workbench renders of the scene."""
+    wm = getattr(context, "window_manager", None)
+    screens = [w.screen for w in wm.windows] if wm is not None and len(wm.windows) else list(bpy.data.screens)
+    for screen in screens:
+        for area in screen.areas:
+            if area.type != "VIEW_3D":
+                continue
+            for space in area.spaces:
+                if space.type == "VIEW_3D":
+                    if space.shading.type == "WIREFRAME":
+                        space.shading.type = "SOLID"
+                    space.shading.color_type = "VERTEX"
+            area.tag_redraw()
+    scene = getattr(context, "scene", None)
+    if scene is not None:
+        scene.display.shading.color_type = "VERTEX"
+
+
+def redraw(context) -> None:
+    screen = getattr(context, "screen", None)
+    if screen is None:
+        return
+    for area in screen.areas:
+        if area.type in {"VIEW_3D", "PROPERTIES"}:
+            area.tag_redraw()

@@ -1,0 +1,54 @@
+"""The one door to the engine: imported lazily, so that Blender without scipy still loads the add-on.
+
+The extension bundles scipy wheels; legacy Blender (3.4 to 4.1) users bring their own scipy. If
+it is missing, the add-on still registers, the panel says what to do, and every operator reports
+the same clear message instead of a traceback.
+"""
+from __future__ import annotations
+
+import importlib
+
+INSTALL_HINT = ("install scipy into Blender's Python, e.g. run blender --python-expr \"import subprocess, sys; "
+                "subprocess.check_call([sys.executable, '-m', 'pip', 'install', 'scipy'])\" "
+                "(on Debian/Ubuntu: apt install python3-scipy)")
+
+
+class EngineUnavailable(RuntimeError):
+    """The engine could not be imported (usually: no scipy in this Blender)."""
+
+
+_cache: dict = {}
+
+
+def _package() -> str:
+    return __package__.rsplit(".", 1)[0]  # the extension root: droplet_addon's parent
+
+
+def load(name: str = "droplet"):
+    """``engine.<name>`` imported relatively from the package that ships the add-on."""
+    if name not in _cache:
+        try:
+            _cache[name] = importlib.import_module(f"{_package()}.engine.{name}")
+        except ImportError as exc:
+            raise EngineUnavailable(f"Droplet needs scipy, which this Blender's Python lacks ({exc}); "
+                                    f"{INSTALL_HINT}") from None
+    return _cache[name]
+
+
+def droplet():
+    """The engine's droplet API (spherical_cap, make_solver, Tessellator, droplet_to_json, ...)."""
+    return load("droplet")
+
+
+def host():
+    """The engine's host helpers (colour map, relax session, history CSV); numpy only."""
+    return load("host")
+
+
+def problem() -> str | None:
+    """None if the engine imports, else the message to show."""
+    try:
+        droplet()
+    except EngineUnavailable as exc:
+        return str(exc)
+    return None

@@ -1,0 +1,167 @@
+"""Arrays in, Blender meshes out: the tessellated surface, its curvature attributes, the control grid.
+
+Attributes on the surface mesh (point domain, one value per vertex):
+- ``curvature``: FLOAT_COLOR, the diverging colour map of the chosen curvature (the contract);
+- ``curvature_mean``, ``curvature_gaussian``: FLOAT, the raw values (for Geometry Nodes, shaders).
+Principal curvatures for the colours are recovered from these two (k = H +- sqrt(H^2 - K)), so
+switching the colour settings needs no engine call. All writes use ``foreach_set`` on float32
+arrays: a 64 x 64 droplet's mesh and colours take about a millisecond.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import engine_link
+
+COLOR_ATTRIBUTE = "curvature"
+MEAN_ATTRIBUTE = "curvature_mean"
+GAUSSIAN_ATTRIBUTE = "curvature_gaussian"
+_KINDS = {"MEAN": "mean", "GAUSSIAN": "gaussian", "K1": "k1", "K2": "k2"}
+
+
+# ----------------------------------------------------------------- topology
+def build_surface(mesh, smesh) -> None:
+    """Replace the mesh's geometry by the tessellation's vertices and faces (triangles, then quads)."""
+    mesh.clear_geometry()
+    tris, quads = np.asarray(smesh.triangles), np.asarray(smesh.quads)
+    nv = len(smesh.vertices)
+    loops = np.concatenate([tris.ravel(), quads.ravel()]).astype(np.int32)
+    sizes = np.concatenate([np.full(len(tris), 3), np.full(len(quads), 4)]).astype(np.int32)
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int32)
+    mesh.vertices.add(nv)
+    mesh.vertices.foreach_set("co", np.asarray(smesh.vertices, dtype=np.float32).ravel())
+    mesh.loops.add(len(loops))
+    mesh.loops.foreach_set("vertex_index", loops)
+    mesh.polygons.add(len(sizes))
+    mesh.polygons.foreach_set("loop_start", starts)
+    try:
+        mesh.polygons.foreach_set("loop_total", sizes)
+    except (AttributeError, TypeError):  # read-only where Blender derives sizes from loop_start
+        pass
+    mesh.polygons.foreach_set("use_smooth", np.ones(len(sizes), dtype=bool))
+    mesh.update(calc_edges=True)
+    if mesh.validate(verbose=False):
+        raise RuntimeError("mesh: the tessellation produced invalid faces (a bug: please report it)")
+
+
+def build_cage(mesh, grid) -> None:
+    """Replace the mesh's geometry by the control grid's vertices and edges."""
+    mesh.clear_geometry()
+    mesh.vertices.add(len(grid.vertices))
+    mesh.vertices.foreach_set("co", np.asarray(grid.vertices, dtype=np.float32).ravel())
+    mesh.edges.add(len(grid.edges))
+    mesh.edges.foreach_set("vertices", np.asarray(grid.edges, dtype=np.int32).ravel())
+    mesh.update()
+
+
+# ----------------------------------------------------------------- per-step writes
+def _attribute(mesh, name: str, kind: str):
+    attr = mesh.attributes.get(name)
+    if attr is not None and (attr.data_type != kind or attr.domain != "POINT"):
+        mesh.attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = (mesh.color_attributes.new(name, kind, "POINT") if kind == "FLOAT_COLOR"
+                else mesh.attributes.new(name, kind, "POINT"))
+    return attr
+
+
+def write_surface(obj, smesh) -> None:
+    """Vertices, raw curvature attributes and colours of the surface mesh (same topology)."""
+    mesh = obj.data
+    if len(mesh.vertices) != len(smesh.vertices) or len(mesh.polygons) != len(smesh.quads) + len(smesh.triangles):
+        build_surface(mesh, smesh)
+    else:
+        mesh.vertices.foreach_set("co", np.asarray(smesh.vertices, dtype=np.float32).ravel())
+    _attribute(mesh, MEAN_ATTRIBUTE, "FLOAT").data.foreach_set("value", np.asarray(smesh.mean, dtype=np.float32))
+    _attribute(mesh, GAUSSIAN_ATTRIBUTE, "FLOAT").data.foreach_set(
+        "value", np.asarray(smesh.gaussian, dtype=np.float32))
+    recolor(obj, smesh.mean, smesh.gaussian, update=False)
+    mesh.update()
+
+
+def write_cage(cage, grid) -> None:
+    mesh = cage.data
+    if len(mesh.vertices) != len(grid.vertices) or len(mesh.edges) != len(grid.edges):
+        build_cage(mesh, grid)
+    else:
+        mesh.vertices.foreach_set("co", np.asarray(grid.vertices, dtype=np.float32).ravel())
+        mesh.update()
+
+
+def read_floats(mesh, name: str) -> np.ndarray | None:
+    attr = mesh.attributes.get(name)
+    if attr is None or attr.domain != "POINT" or len(attr.data) != len(mesh.vertices):
+        return None
+    out = np.empty(len(attr.data), dtype=np.float32)
+    attr.data.foreach_get("value", out)
+    return out
+
+
+def field_for(kind: str, mean: np.ndarray, gaussian: np.ndarray) -> np.ndarray:
+    """The curvature field a colour kind shows, from the raw mean and Gaussian curvature."""
+    mean = np.asarray(mean, dtype=float)
+    if kind == "MEAN":
+        return mean
+    gaussian = np.asarray(gaussian, dtype=float)
+    if kind == "GAUSSIAN":
+        return gaussian
+    k1, k2 = engine_link.host().principal_curvatures(mean, gaussian)
+    return k1 if kind == "K1" else k2
+
+
+def recolor(obj, mean=None, gaussian=None, update: bool = True) -> None:
+    """Recompute the ``curvature`` colours and the legend from the raw attributes (or given arrays)."""
+    mesh = obj.data
+    settings = obj.droplet
+    if mean is None:
+        mean = read_floats(mesh, MEAN_ATTRIBUTE)
+    if gaussian is None:
+        gaussian = read_floats(mesh, GAUSSIAN_ATTRIBUTE)
+    if mean is None or gaussian is None or len(mean) != len(mesh.vertices):
+        return  # nothing to colour yet
+    host = engine_link.host()
+    values = field_for(settings.curvature_kind, mean, gaussian)
+    mode = settings.range_mode.lower()
+    fixed = (settings.range_low, settings.range_high) if mode == "fixed" else None
+    rgba, legend = host.curvature_colors(values, _KINDS[settings.curvature_kind], mode, fixed)
+    attr = _attribute(mesh, COLOR_ATTRIBUTE, "FLOAT_COLOR")
+    attr.data.foreach_set("color", rgba.ravel())
+    _make_active_color(mesh, attr)
+    settings.legend_kind = legend.kind
+    settings.legend_low, settings.legend_center, settings.legend_high = legend.low, legend.center, legend.high
+    colors = legend.colors
+    settings.color_low, settings.color_center, settings.color_high = colors[0], colors[1], colors[2]
+    if update:
+        mesh.update()
+
+
+def _make_active_color(mesh, attr) -> None:
+    ca = mesh.color_attributes
+    if getattr(ca, "active_color", None) is None or ca.active_color.name != attr.name:
+        ca.active_color = attr
+    if hasattr(ca, "render_color_index"):
+        index = next((i for i, a in enumerate(ca) if a.name == attr.name), None)
+        if index is not None and ca.render_color_index != index:
+            ca.render_color_index = index
+
+
+# ----------------------------------------------------------------- reading what the user did
+def cage_vertices(cage) -> np.ndarray:
+    """Control-grid vertex positions (K, 3) in the surface's space, including unsaved Edit Mode moves."""
+    if cage.mode == "EDIT":
+        cage.update_from_editmode()
+    mesh = cage.data
+    out = np.empty(len(mesh.vertices) * 3, dtype=np.float64)
+    mesh.vertices.foreach_get("co", out)
+    return out.reshape(-1, 3)
+
+
+def cage_selection(cage) -> np.ndarray:
+    """Indices of the control-grid vertices selected (in Edit Mode or left selected after it)."""
+    if cage.mode == "EDIT":
+        cage.update_from_editmode()
+    mesh = cage.data
+    sel = np.zeros(len(mesh.vertices), dtype=bool)
+    mesh.vertices.foreach_get("select", sel)
+    return np.flatnonzero(sel)

@@ -1,0 +1,56 @@
+"""What every droplet operator shares: finding the droplet, greying out, reporting errors.
+
+Errors a user can cause (bad values, a damaged stored state, no scipy) become one clear ERROR
+report and a cancelled operator; from a script, bpy.ops raises RuntimeError with that message.
+"""
+from __future__ import annotations
+
+from .. import running, store
+from ..engine_link import EngineUnavailable
+from ..limits import InputError
+
+USER_ERRORS = (InputError, EngineUnavailable, ValueError)
+
+
+def set_poll_message(cls, message: str) -> None:
+    """Explain why an operator is greyed out (Blender 4.0+; silently skipped on older versions)."""
+    setter = getattr(cls, "poll_message_set", None)
+    if setter is not None:
+        setter(message)
+
+
+def poll_droplet(cls, context, *, idle: bool = True) -> bool:
+    """True if the active object is a droplet (or its control grid) and, if ``idle``, not being relaxed."""
+    obj = store.active_droplet(context)
+    if obj is None:
+        set_poll_message(cls, store.not_a_droplet_message(context))
+        return False
+    if idle and running.session_of(obj) is not None:
+        set_poll_message(cls, f"Droplet {obj.name!r} is being relaxed: wait, or press Esc to cancel")
+        return False
+    if getattr(context, "mode", "OBJECT") not in {"OBJECT", "EDIT_MESH"}:
+        set_poll_message(cls, "Droplet operators work in Object Mode (or Edit Mode on the control grid)")
+        return False
+    return True
+
+
+def fail(op, exc: BaseException) -> set[str]:
+    op.report({"ERROR"}, str(exc))
+    return {"CANCELLED"}
+
+
+class SolverProperties:
+    """Mixin: sync operator properties with the droplet's settings.
+
+    A property the caller set (a script argument, the redo panel) is written to the object; any
+    other takes the object's value, so the redo panel shows what was used.
+    """
+    SOLVER_FIELDS = ("method", "contact_line", "young_angle", "gravity", "tolerance", "max_steps")
+
+    def sync_settings(self, obj) -> None:
+        settings = obj.droplet
+        for name in self.SOLVER_FIELDS:
+            if self.properties.is_property_set(name):
+                setattr(settings, name, getattr(self, name))
+            else:
+                setattr(self, name, getattr(settings, name))

@@ -1,0 +1,105 @@
+"""droplet.create: a new droplet object (tessellated NURBS surface) and its control-grid object."""
+from __future__ import annotations
+
+import uuid
+
+import bpy
+
+from .. import display, engine_link, limits, material, mesh_io, store
+from ..limits import InputError
+from ..properties import add_properties, create_properties
+from .common import USER_ERRORS, fail, set_poll_message
+
+
+def build_droplet(op):
+    """The engine Droplet the operator's properties ask for (checked; errors name the property)."""
+    eng = engine_link.droplet()
+    grid = int(limits.check_range("grid", op.grid, limits.GRID))
+    degree = int(limits.check_range("degree", op.degree, limits.DEGREE))
+    if degree > grid - 1:
+        raise InputError(f"degree must be at most grid - 1 = {grid - 1} for a {grid} x {grid} grid, got {degree}")
+    radius = limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)")
+    if op.shape == "DOME":
+        if op.size_by == "ANGLE":
+            raise InputError("size_by: a quartic dome is sized by its half width and volume (or height), "
+                             "not by a contact angle")
+        volume = (limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
+                  if op.size_by == "VOLUME" else None)
+        return eng.quartic_dome(grid=grid, degree=degree, half_width=radius, volume=volume)
+    kwargs = {"base_radius": radius}
+    if op.size_by == "VOLUME":
+        kwargs["volume"] = limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
+    elif op.size_by == "ANGLE":
+        kwargs["contact_angle"] = limits.check_angle("contact_angle", op.contact_angle, limits.CONTACT_ANGLE_DEG)
+    else:
+        kwargs["contact_angle"] = 90.0
+    return eng.spherical_cap(grid=grid, degree=degree, **kwargs)
+
+
+def new_droplet_objects(context, drop, name: str = "Droplet"):
+    """Link a surface object and its control grid (a child) into the active collection; return the surface."""
+    eng = engine_link.droplet()
+    collection = context.collection or context.scene.collection
+    obj = bpy.data.objects.new(name, bpy.data.meshes.new(name))
+    cage = bpy.data.objects.new(f"{name} Grid", bpy.data.meshes.new(f"{name} Grid"))
+    collection.objects.link(obj)
+    collection.objects.link(cage)
+    obj.location = context.scene.cursor.location
+    cage.parent = obj
+    cage.display_type = "WIRE"
+    cage.show_in_front = True
+    cage.hide_render = True
+    obj.data.materials.append(material.curvature_material())
+    s = obj.droplet
+    s.role, s.uid, s.partner = "SURFACE", uuid.uuid4().hex, cage
+    cage.droplet.role, cage.droplet.uid, cage.droplet.partner = "CAGE", s.uid, obj
+    store.adopt_physics(obj, drop)
+    store.save(obj, drop)
+    s.start_state = s.state
+    mesh_io.build_cage(cage.data, eng.control_grid(drop))
+    display.show(obj, drop)
+    store.record_stats(obj, eng.diagnose(drop), converged=False, message="created")
+    return obj
+
+
+class DROPLET_OT_create(bpy.types.Operator):
+    """Create a droplet: a NURBS surface lofted through a grid of data points, with its control grid"""
+    bl_idname = "droplet.create"
+    bl_label = "Create Droplet"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode != "OBJECT":
+            set_poll_message(cls, "Create a droplet in Object Mode")
+            return False
+        return True
+
+    def execute(self, context):
+        try:
+            drop = build_droplet(self)
+            for obj in context.selected_objects:
+                obj.select_set(False)
+            obj = new_droplet_objects(context, drop)
+        except USER_ERRORS as exc:
+            return fail(self, exc)
+        obj.select_set(True)
+        context.view_layer.objects.active = obj
+        display.use_attribute_colors(context)
+        m, n = drop.shape
+        self.report({"INFO"}, f"Created {obj.name!r}: {drop.layout} {m} x {n} grid, degree {drop.degree}, "
+                              f"volume {drop.physics.volume:.6g}, contact angle {obj.droplet.contact_angle:.2f} deg")
+        return {"FINISHED"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        for name in ("shape", "grid", "degree", "size_by", "base_radius"):
+            layout.prop(self, name)
+        if self.size_by == "VOLUME":
+            layout.prop(self, "volume")
+        elif self.size_by == "ANGLE":
+            layout.prop(self, "contact_angle")
+
+
+add_properties(DROPLET_OT_create, create_properties)

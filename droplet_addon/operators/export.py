@@ -1,0 +1,84 @@
+"""droplet.export_history (CSV, one row per solver step) and droplet.export_nurbs (the surface as JSON)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import bpy
+from bpy.props import StringProperty
+from bpy_extras.io_utils import ExportHelper
+
+from .. import engine_link, store
+from ..limits import InputError
+from .common import USER_ERRORS, fail, poll_droplet, set_poll_message
+
+
+def _write(path: str, text: str) -> Path:
+    target = Path(bpy.path.abspath(path))
+    if not target.parent.is_dir():
+        raise InputError(f"filepath: folder {str(target.parent)!r} does not exist")
+    target.write_text(text, encoding="utf-8")
+    return target
+
+
+class DROPLET_OT_export_history(bpy.types.Operator, ExportHelper):
+    """Export the relaxation history (one CSV row per solver step: energy, volume, contact angle, ...)"""
+    bl_idname = "droplet.export_history"
+    bl_label = "Export History (CSV)"
+    filename_ext = ".csv"
+    filter_glob: StringProperty(default="*.csv", options={"HIDDEN"})
+
+    @classmethod
+    def poll(cls, context):
+        if not poll_droplet(cls, context, idle=False):
+            return False
+        if store.active_droplet(context).droplet.steps == 0:
+            set_poll_message(cls, "No history yet: relax or step the droplet first")
+            return False
+        return True
+
+    def execute(self, context):
+        obj = store.active_droplet(context)
+        try:
+            rows = store.history(obj)
+            path = _write(self.filepath, engine_link.host().history_csv(rows))
+        except (*USER_ERRORS, OSError) as exc:
+            return fail(self, exc)
+        self.report({"INFO"}, f"Wrote {len(rows)} steps to {path}")
+        return {"FINISHED"}
+
+
+def nurbs_document(obj, drop) -> dict:
+    """The exported JSON: the lofted NURBS surface plus what it is (grid, layout, physics)."""
+    eng = engine_link.droplet()
+    ph = drop.physics
+    return {
+        "format": "droplet-nurbs", "version": 1, "object": obj.name,
+        "layout": drop.layout, "grid": list(drop.shape), "degree": drop.degree,
+        "physics": {"volume": ph.volume, "contact_line": ph.contact_line, "young_angle_deg": ph.young_angle,
+                    "gravity": ph.gravity},
+        "steps": obj.droplet.steps,
+        "surface": eng.surface_to_dict(drop.surface),
+    }
+
+
+class DROPLET_OT_export_nurbs(bpy.types.Operator, ExportHelper):
+    """Export the droplet's NURBS surface (control points, weights, knots, degrees) as JSON"""
+    bl_idname = "droplet.export_nurbs"
+    bl_label = "Export NURBS (JSON)"
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
+
+    @classmethod
+    def poll(cls, context):
+        return poll_droplet(cls, context, idle=False)
+
+    def execute(self, context):
+        obj = store.active_droplet(context)
+        try:
+            doc = nurbs_document(obj, store.load(obj))
+            path = _write(self.filepath, json.dumps(doc))
+        except (*USER_ERRORS, OSError) as exc:
+            return fail(self, exc)
+        self.report({"INFO"}, f"Wrote the NURBS surface of {obj.name!r} to {path}")
+        return {"FINISHED"}

@@ -1,0 +1,37 @@
+"""droplet.reset: back to the unperturbed start the droplet was created with (history cleared)."""
+from __future__ import annotations
+
+import bpy
+
+from .. import bake, display, engine_link, store
+from .common import USER_ERRORS, fail, poll_droplet, set_poll_message
+
+
+class DROPLET_OT_reset(bpy.types.Operator):
+    """Reset the droplet to the unperturbed shape it was created with (clears the history)"""
+    bl_idname = "droplet.reset"
+    bl_label = "Reset Droplet"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        if not poll_droplet(cls, context):
+            return False
+        if not store.active_droplet(context).droplet.start_state:
+            set_poll_message(cls, "This droplet has no stored start to reset to")
+            return False
+        return True
+
+    def execute(self, context):
+        obj = store.active_droplet(context)
+        try:
+            drop = store.load_start(obj)
+            bake.clear(obj)
+            store.save(obj, drop)
+            obj.droplet.history = ""
+            obj.droplet.steps = 0
+            display.show(obj, drop)
+            store.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False, message="reset to start")
+        except USER_ERRORS as exc:
+            return fail(self, exc)
+        return {"FINISHED"}

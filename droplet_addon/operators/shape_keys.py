@@ -1,0 +1,81 @@
+"""droplet.bake: relax from the current state and record the evolution as shape keys (timeline playback)."""
+from __future__ import annotations
+
+import bpy
+import numpy as np
+from bpy.props import IntProperty
+
+from .. import bake, store
+from .common import USER_ERRORS, SolverProperties, fail, poll_droplet, set_poll_message
+from ..properties import add_properties, solver_properties
+from .relax import solver_for
+
+
+def pick(count: int, keys: int) -> list[int]:
+    """At most ``keys`` indices out of ``count`` states, evenly spread, first and last always in."""
+    if count <= keys:
+        return list(range(count))
+    return sorted(set(np.linspace(0, count - 1, keys).round().astype(int).tolist()))
+
+
+class DROPLET_OT_bake(SolverProperties, bpy.types.Operator):
+    """Relax from the current state and bake the evolution to shape keys, to play on the timeline or render.
+    The droplet itself keeps its current state"""
+    bl_idname = "droplet.bake"
+    bl_label = "Bake to Shape Keys"
+    bl_options = {"REGISTER", "UNDO"}
+
+    max_keys: IntProperty(name="Max Keys", default=60, min=2, max=1000,
+                          description="At most this many shape keys (recorded states, evenly spread)")
+    frames_per_key: IntProperty(name="Frames per Key", default=4, min=1, max=1000,
+                                description="Timeline frames between two recorded states")
+
+    @classmethod
+    def poll(cls, context):
+        return poll_droplet(cls, context)
+
+    def execute(self, context):
+        obj = store.active_droplet(context)
+        try:
+            self.sync_settings(obj)
+            solver = solver_for(obj)
+            states = [solver.state]
+            solver.run(callback=lambda s: states.append(s.state))
+            chosen = pick(len(states), self.max_keys)
+            frames = []
+            for index in chosen:
+                frames.append(store.tessellator(obj, states[index]).update(states[index]).vertices)
+            names = [f"{bake.KEY_PREFIX}step {index}" for index in chosen]
+            start = context.scene.frame_start
+            bake.write(obj, frames, names, start, self.frames_per_key)
+            store.tessellator(obj, states[0])  # the cache follows the droplet's own (unchanged) state again
+        except USER_ERRORS as exc:
+            return fail(self, exc)
+        last = start + self.frames_per_key * (len(frames) - 1)
+        context.scene.frame_end = max(context.scene.frame_end, last) if last > start else context.scene.frame_end
+        self.report({"INFO"}, f"Baked {len(frames)} shape keys of {solver.steps} steps on frames {start}-{last} "
+                              f"({solver.message})")
+        return {"FINISHED"}
+
+
+class DROPLET_OT_bake_clear(bpy.types.Operator):
+    """Remove the baked shape keys and their animation"""
+    bl_idname = "droplet.bake_clear"
+    bl_label = "Clear Bake"
+    bl_options = {"REGISTER", "UNDO"}
+
+    @classmethod
+    def poll(cls, context):
+        if not poll_droplet(cls, context):
+            return False
+        if not bake.has_bake(store.active_droplet(context)):
+            set_poll_message(cls, "Nothing baked on this droplet")
+            return False
+        return True
+
+    def execute(self, context):
+        bake.clear(store.active_droplet(context))
+        return {"FINISHED"}
+
+
+add_properties(DROPLET_OT_bake, solver_properties)

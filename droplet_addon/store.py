@@ -1,0 +1,240 @@
+"""A droplet's state on its Blender object, and the caches that make reading it cheap.
+
+The truth is ``obj.droplet.state``, the engine's JSON (``droplet_to_json``): saved with the file,
+restored by undo, private to each object. Decoding it and building a tessellator cost time, so
+both are cached per object, tagged with the state's ``token`` - a random string that changes with
+every write. Undo, redo or loading a file bring back an older token (or another object), the tag
+no longer matches and the cache is rebuilt: a stale cache is never used. The caches are also
+dropped outright on undo, redo and file load (see ``handlers``).
+
+Never keep bpy objects across those events: everything here looks objects up on each call.
+"""
+from __future__ import annotations
+
+import json
+import math
+import uuid
+from dataclasses import dataclass
+
+import bpy
+
+from . import engine_link, limits
+from .limits import InputError
+
+_METHODS = {"DEFAULT": "default", "SEED": "seed"}
+
+
+@dataclass
+class _Entry:
+    token: str
+    droplet: object
+    tessellator: object = None
+    resolution: int = 0
+
+
+_cache: dict[tuple[str, str], _Entry] = {}
+
+
+def clear_cache() -> None:
+    _cache.clear()
+
+
+# ----------------------------------------------------------------- which object is a droplet
+def is_droplet(obj) -> bool:
+    """Does ``obj`` carry a droplet's surface and state (whether or not the state is intact)?"""
+    return obj is not None and obj.type == "MESH" and obj.droplet.role == "SURFACE"
+
+
+def surface_of(obj):
+    """The droplet surface object behind ``obj`` (itself, or the owner of a control grid), else None."""
+    if obj is None or obj.type != "MESH":
+        return None
+    if obj.droplet.role == "SURFACE":
+        return obj
+    if obj.droplet.role == "CAGE" and is_droplet(obj.droplet.partner):
+        return obj.droplet.partner
+    return None
+
+
+def cage_of(obj):
+    """The control-grid object of a droplet surface (None if the user deleted it)."""
+    partner = obj.droplet.partner
+    if partner is not None and partner.type == "MESH" and partner.droplet.role == "CAGE" \
+            and partner.name in bpy.data.objects:
+        return partner
+    return None
+
+
+def active_droplet(context):
+    return surface_of(getattr(context, "active_object", None))
+
+
+def not_a_droplet_message(context) -> str:
+    obj = getattr(context, "active_object", None)
+    if obj is None:
+        return "No active object: create a droplet first (Droplet tab > Create)"
+    return f"Active object {obj.name!r} is not a droplet: create one (Droplet tab > Create) or select one"
+
+
+# ----------------------------------------------------------------- state
+def _key(obj) -> tuple[str, str]:
+    return obj.droplet.uid, obj.name_full
+
+
+def load(obj):
+    """The Droplet stored on ``obj``; InputError naming the problem if the stored state is damaged."""
+    settings = obj.droplet
+    entry = _cache.get(_key(obj))
+    if entry is not None and entry.token == settings.token and settings.token:
+        return entry.droplet
+    eng = engine_link.droplet()
+    try:
+        drop = eng.droplet_from_json(settings.state)
+    except ValueError as exc:
+        raise InputError(f"Droplet {obj.name!r}: its stored state is damaged ({exc}); use Reset to go back "
+                         "to its start, or create a new droplet") from None
+    if not settings.token:
+        settings.token = uuid.uuid4().hex
+    _cache[_key(obj)] = _Entry(settings.token, drop)
+    return drop
+
+
+def load_start(obj):
+    """The unperturbed start (for Reset)."""
+    try:
+        return engine_link.droplet().droplet_from_json(obj.droplet.start_state)
+    except ValueError as exc:
+        raise InputError(f"Droplet {obj.name!r}: its stored start state is damaged too ({exc}); "
+                         "create a new droplet") from None
+
+
+def save(obj, drop) -> None:
+    """Write ``drop`` as the object's state (new token; the cache keeps the decoded droplet)."""
+    settings = obj.droplet
+    old = _cache.get(_key(obj))
+    settings.state = engine_link.droplet().droplet_to_json(drop)
+    settings.token = uuid.uuid4().hex
+    entry = _Entry(settings.token, drop)
+    if old is not None:  # the tessellator depends on the lofting only: keep it if that is unchanged
+        entry.tessellator, entry.resolution = old.tessellator, old.resolution
+    _cache[_key(obj)] = entry
+
+
+def auto_resolution(shape: tuple[int, int]) -> int:
+    """Mesh samples per grid interval: about 96 per direction, never fewer than 2."""
+    return max(2, round(96 / max(shape)))
+
+
+def tessellator(obj, drop):
+    """A Tessellator for ``drop`` at the object's resolution, reused while the lofting is the same."""
+    settings = obj.droplet
+    res = settings.resolution or auto_resolution(drop.shape)
+    limits.check_range("resolution", res, (1, limits.RESOLUTION[1]))
+    key = _key(obj)
+    entry = _cache.get(key)
+    if entry is None:
+        entry = _cache[key] = _Entry(settings.token, drop)
+    tess = entry.tessellator
+    if tess is None or entry.resolution != res or not _same_lofting(tess, drop):
+        entry.tessellator = tess = engine_link.droplet().Tessellator(drop, res)
+        entry.resolution = res
+        tess._lofter = drop.lofter
+    return tess
+
+
+def _same_lofting(tess, drop) -> bool:
+    lofter = getattr(tess, "_lofter", None)
+    if lofter is drop.lofter:
+        return True
+    if lofter is None or tess.shape != drop.shape or tess.layout != drop.layout:
+        return False
+    import numpy as np
+    same = (np.array_equal(lofter.knots_u, drop.lofter.knots_u) and np.array_equal(lofter.knots_v, drop.lofter.knots_v)
+            and lofter.degree_u == drop.lofter.degree_u)
+    if same:
+        tess._lofter = drop.lofter
+    return same
+
+
+# ----------------------------------------------------------------- settings -> engine
+def physics_changes(obj) -> dict:
+    """The solver-facing physics from the object's settings, checked (names and ranges in errors)."""
+    s = obj.droplet
+    young = limits.check_angle("young_angle", s.young_angle, limits.YOUNG_ANGLE_DEG)
+    gravity = limits.check_range("gravity", s.gravity, limits.GRAVITY, "(1/length^2)")
+    return {"contact_line": s.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
+
+
+def solver_options(obj) -> dict:
+    s = obj.droplet
+    return {"method": _METHODS[s.method],
+            "tol": float(limits.check_range("tolerance", s.tolerance, limits.TOLERANCE)),
+            "max_steps": int(limits.check_range("max_steps", s.max_steps, limits.MAX_STEPS))}
+
+
+def with_settings(obj, drop):
+    """``drop`` with the physics the object's settings ask for."""
+    return drop.with_physics(**physics_changes(obj))
+
+
+def make_solver(obj, drop):
+    """The engine stepper for ``drop`` with the object's solver settings; clear errors for the rest."""
+    eng = engine_link.droplet()
+    options = solver_options(obj)
+    method = options.pop("method")
+    try:
+        return eng.make_solver(drop, method, **options)
+    except (ImportError, NotImplementedError) as exc:
+        raise InputError(f"method: the {method!r} solver is not available in this engine yet ({exc}); "
+                         "use the Equilibrium method") from None
+
+
+def adopt_physics(obj, drop) -> None:
+    """Copy a droplet's physics into the object's settings (at creation)."""
+    s = obj.droplet
+    ph = drop.physics
+    s.contact_line = ph.contact_line.upper()
+    s.young_angle = math.radians(ph.young_angle)
+    s.gravity = ph.gravity
+
+
+# ----------------------------------------------------------------- history and statistics
+def history(obj) -> list[dict]:
+    text = obj.droplet.history
+    if not text:
+        return []
+    try:
+        rows = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"Droplet {obj.name!r}: its stored history is damaged ({exc})") from None
+    if not isinstance(rows, list):
+        raise InputError(f"Droplet {obj.name!r}: its stored history is damaged (not a list)")
+    return rows
+
+
+def append_history(obj, records) -> None:
+    """Append solver step records, numbering them on from the droplet's step count."""
+    rows = history(obj)
+    offset = obj.droplet.steps
+    for rec in records:
+        row = rec.as_dict() if hasattr(rec, "as_dict") else dict(rec)
+        row["step"] = offset + int(row["step"])
+        rows.append(row)
+    obj.droplet.history = json.dumps(rows)
+    obj.droplet.steps = offset + (int(records[-1].step) if records else 0)
+
+
+def record_stats(obj, diagnostics, converged: bool | None = None, message: str | None = None) -> None:
+    """Write the numbers the Run panel shows."""
+    s = obj.droplet
+    d = diagnostics
+    s.energy = d.energy
+    s.volume = d.volume
+    s.target_volume = d.target_volume
+    s.volume_rel_error = d.volume_rel_error
+    s.contact_angle = d.contact_angle_deg["mean"]
+    s.apex_height = d.apex_height
+    if converged is not None:
+        s.converged = converged
+    if message is not None:
+        s.message = message
