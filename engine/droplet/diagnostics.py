@@ -120,7 +120,7 @@ def diagnose(droplet: Droplet) -> Diagnostics:
     surface = droplet.surface
     physics = droplet.physics
     model = EnergyModel(droplet)
-    P = droplet.lofter.control_points(droplet.points)
+    P = droplet.control_points
     ev = model.evaluate(P, physics, gradient=False)
     target = physics.volume
     # contact line: base centroid (Green), radii and angles at samples

@@ -82,7 +82,7 @@ class Tessellator:
         """The mesh of ``droplet`` (same lofting as at construction)."""
         if droplet.shape != self.shape or droplet.layout != self.layout:
             raise ValueError("droplet: the tessellator was built for another grid; build a new one")
-        P = droplet.lofter.control_points(droplet.points)
+        P = droplet.control_points
         nu, nv = P.shape[:2]
         flat = P.reshape(nu, nv * 3)
         T = [(self.Bu[k] @ flat).reshape(-1, nv, 3) for k in range(3)]

@@ -78,7 +78,7 @@ class Droplet:
     """
 
     def __init__(self, points, layout: str, degree: int, physics: Physics, lofter: Lofter | None = None,
-                 clustering: float = DEFAULT_CLUSTERING):
+                 clustering: float = DEFAULT_CLUSTERING, control_points: np.ndarray | None = None):
         self.layout = check_choice(layout, "layout", LAYOUTS)
         if not 0.0 <= clustering < 1.0:
             raise ValueError(f"clustering must lie in [0, 1), got {clustering}")
@@ -100,6 +100,7 @@ class Droplet:
         elif lofter.shape != (m, n):
             raise ValueError(f"lofter is for {lofter.shape} grids, points are {m} x {n}")
         self.lofter = lofter
+        self._control = control_points
         self._surface: NurbsSurface | None = None
 
     # ------------------------------------------------------------ grid structure
@@ -135,14 +136,25 @@ class Droplet:
 
     # ------------------------------------------------------------ surface
     @property
+    def control_points(self) -> np.ndarray:
+        """Distinct control points (m, n, 3) of the lofted surface (a periodic direction unwrapped)."""
+        if self._control is None:
+            self._control = self.lofter.control_points(self.points)
+        return self._control
+
+    @property
     def surface(self) -> NurbsSurface:
         if self._surface is None:
-            self._surface = self.lofter.loft(self.points)
+            self._surface = self.lofter.surface(self.control_points)
         return self._surface
 
-    def with_points(self, points) -> "Droplet":
-        """Same parameters and knots, new data points: the cheap re-loft."""
-        return Droplet(points, self.layout, self.degree, self.physics, self.lofter, self.clustering)
+    def with_points(self, points, control_points: np.ndarray | None = None) -> "Droplet":
+        """Same parameters and knots, new data points: the cheap re-loft.
+
+        A solver that already knows the control points of ``points`` passes them, so nothing is solved.
+        """
+        return Droplet(points, self.layout, self.degree, self.physics, self.lofter, self.clustering,
+                       control_points)
 
     def reparameterized(self, points=None) -> "Droplet":
         """New parameters and knots computed from the (new) data points: the report's re-sampling step."""

@@ -137,7 +137,11 @@ class Lofter:
         """The interpolating NurbsSurface of a grid ``points`` (m, n, 3), rational if ``weights`` (m, n)."""
         pts = _checked_grid(points)
         data, rational = _homogeneous(pts, weights)
-        control = self.control_points(data)
+        return self.surface(self.control_points(data), rational)
+
+    def surface(self, control: np.ndarray, rational: bool = False) -> NurbsSurface:
+        """The NurbsSurface of known distinct control points (m, n, 3) (or homogeneous (m, n, 4) if
+        ``rational``): wraps the periodic directions, solves nothing."""
         if self.periodic_u:
             control = _wrap(control, self.degree_u, 0)
         if self.periodic_v:

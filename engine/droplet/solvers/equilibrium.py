@@ -73,7 +73,7 @@ class EquilibriumSolver(Stepper):
         """Start from a droplet with its own lofting (at creation and after a resample)."""
         self.state = droplet
         self.model = EnergyModel(droplet, self.points_per_span)
-        self.P = np.ascontiguousarray(droplet.lofter.control_points(droplet.points))
+        self.P = np.ascontiguousarray(droplet.control_points)
         self.fields = self.model.fields(self.P)
         self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE)
 
@@ -122,7 +122,7 @@ class EquilibriumSolver(Stepper):
         points = np.swapaxes(cols.reshape(nv, nu, 3), 0, 1)
         if self._line is not None:  # a pinned line stays exactly where it was, not just to rounding
             points[self.state.contact_mask] = self._line
-        self.state = self.state.with_points(points)
+        self.state = self.state.with_points(points, control_points=P)
 
     # -------------------------------------------------------------- quasi-Newton
     def _apply_inverse(self, G: np.ndarray) -> np.ndarray:

@@ -64,7 +64,7 @@ class SeedSolver(Stepper):
         self._previous: float | None = None
         self._best = np.inf
         self._since_best = 0
-        self.P = lofter.control_points(droplet.points)
+        self.P = droplet.control_points
         self._restore_uniformly()
 
     # -------------------------------------------------------------- geometry at the data points
@@ -104,7 +104,7 @@ class SeedSolver(Stepper):
 
     def _move(self, data_change: np.ndarray, P: np.ndarray) -> None:
         self.P = P
-        self.state = self.state.with_points(self.state.points + data_change)
+        self.state = self.state.with_points(self.state.points + data_change, control_points=P)
         self._energy = self.model.evaluate(P, self.state.physics, gradient=False)
 
     # -------------------------------------------------------------- the operator pair
