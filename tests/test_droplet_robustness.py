@@ -81,3 +81,8 @@ def test_ten_thousand_steps_stay_finite_and_keep_the_volume():
     assert solver.steps == 10_000
     assert finite_history(solver)
     assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-9
+
+
+def test_free_line_on_the_square_grid_is_refused_clearly():
+    with pytest.raises(ValueError, match="polar grid"):
+        make_solver(quartic_dome(10, contact_line="free"))

@@ -19,7 +19,7 @@ from .dofs import NormalDofs
 from .model import Droplet
 
 
-def sobolev_metric(droplet: Droplet, dofs: NormalDofs, points_per_span: int = 2) -> sp.csc_matrix:
+def sobolev_metric(droplet: Droplet, dofs: NormalDofs, points_per_span: int | None = None) -> sp.csc_matrix:
     """K (ndof x ndof): Dirichlet energy of the motion field on the current surface plus a mass term.
 
     The mass weight mu = 2 pi / A_lv + |G| (1/length^2) keeps K definite where the Dirichlet part
@@ -28,6 +28,8 @@ def sobolev_metric(droplet: Droplet, dofs: NormalDofs, points_per_span: int = 2)
     lofter = droplet.lofter
     p = droplet.degree
     nu, nv = droplet.shape
+    if points_per_span is None:  # enough for the metric to stay definite at every degree
+        points_per_span = max(2, p)
     xu, wu = span_rule(lofter.knots_u, p, points_per_span)
     xv, wv = span_rule(lofter.knots_v, p, points_per_span)
     fold = nv if lofter.periodic_v else None

@@ -75,7 +75,8 @@ def quartic_dome(grid: int = 32, degree: int = 3, half_width: float = 1.0, heigh
     """The report's quartic dome over the square [-a, a]^2, on a grid x grid layout.
 
     Its height is ``height``, or set by ``volume`` (V = 16 a^2 h / 9), or a by default. The
-    contact line (the square) is usually pinned; a free square line has corners that stay singular.
+    contact line (the square) is pinned for relaxation: a free line would keep the grid's corners
+    as singular points, so the default solver refuses it.
     """
     size = _grid_size(grid, "grid")
     check_degree(degree, "degree")

@@ -54,6 +54,9 @@ class EquilibriumSolver(Stepper):
 
     def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7, memory: int = 10,
                  points_per_span: int | None = None):
+        if droplet.layout == "square" and not droplet.physics.pinned:
+            raise ValueError("contact_line: a free contact line needs the polar grid (shape 'cap'); the square "
+                             "grid's four corners would stay on the line as singular points")
         super().__init__(droplet, max_steps, tol)
         self.memory = int(memory)
         self.points_per_span = points_per_span
