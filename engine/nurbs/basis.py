@@ -56,50 +56,49 @@ def basis_functions(degree: int, knots, u, order: int = 0) -> np.ndarray:
 
 
 def _ders_basis(p: int, U: np.ndarray, span: np.ndarray, u: np.ndarray, order: int) -> np.ndarray:
-    """A2.3 DersBasisFuns for arrays ``span``, ``u`` of shape (N,): returns (N, order + 1, p + 1)."""
+    """A2.3 DersBasisFuns for arrays ``span``, ``u`` of shape (N,): returns (N, order + 1, p + 1).
+
+    Vectorised over the points and over the function index r as well: the triangle of A2.2 is
+    built one degree j at a time from the previous one (N_r^j = right_{r+1} t_r + left_{j-r+1} t_{r-1},
+    t_r = N_r^(j-1) / (right_{r+1} + left_{j-r})), keeping only the degrees p - order .. p that the
+    derivatives need, and A2.3's coefficients a_kj for all r at once, with the entries whose
+    lower-degree function vanishes (the book's j1 .. j2 limits) set to zero. O(p + order) array
+    operations instead of O(p^2), and O(N p) memory instead of the (N, p + 1, p + 1) table:
+    degree 99 at 15 000 points would otherwise take 1.2 GB.
+    """
     N = u.size
-    ndu = np.zeros((N, p + 1, p + 1))
-    ndu[:, 0, 0] = 1.0
+    j = np.arange(1, p + 1)
     left = np.zeros((N, p + 1))
     right = np.zeros((N, p + 1))
-    for j in range(1, p + 1):
-        left[:, j] = u - U[span + 1 - j]
-        right[:, j] = U[span + j] - u
-        saved = np.zeros(N)
-        for r in range(j):
-            ndu[:, j, r] = right[:, r + 1] + left[:, j - r]  # lower triangle: knot differences
-            temp = ndu[:, r, j - 1] / ndu[:, j, r]
-            ndu[:, r, j] = saved + right[:, r + 1] * temp
-            saved = left[:, j - r] * temp
-        ndu[:, j, j] = saved
+    left[:, 1:] = u[:, None] - U[span[:, None] + 1 - j]
+    right[:, 1:] = U[span[:, None] + j] - u[:, None]
+    kept = {}  # degree -> (N, degree + 1) non-zero basis functions of that degree
+    B = np.ones((N, 1))
+    for deg in range(1, p + 1):
+        if deg - 1 >= p - order:
+            kept[deg - 1] = B
+        temp = B / (right[:, 1:deg + 1] + left[:, deg:0:-1])
+        nxt = np.zeros((N, deg + 1))
+        nxt[:, :deg] = right[:, 1:deg + 1] * temp
+        nxt[:, 1:] += left[:, deg:0:-1] * temp
+        B = nxt
     ders = np.zeros((N, order + 1, p + 1))
-    ders[:, 0, :] = ndu[:, :, p]
-    if order == 0:
-        return ders
-    for r in range(p + 1):
-        a = np.zeros((2, N, order + 1))
-        a[0, :, 0] = 1.0
-        s1, s2 = 0, 1
-        for k in range(1, min(order, p) + 1):
-            d = np.zeros(N)
-            rk, pk = r - k, p - k
-            if r >= k:
-                a[s2, :, 0] = _safe_div(a[s1, :, 0], ndu[:, pk + 1, rk])
-                d = a[s2, :, 0] * ndu[:, rk, pk]
-            j1 = 1 if rk >= -1 else -rk
-            j2 = k - 1 if r - 1 <= pk else p - r
-            for j in range(j1, j2 + 1):
-                a[s2, :, j] = _safe_div(a[s1, :, j] - a[s1, :, j - 1], ndu[:, pk + 1, rk + j])
-                d = d + a[s2, :, j] * ndu[:, rk + j, pk]
-            if r <= pk:
-                a[s2, :, k] = _safe_div(-a[s1, :, k - 1], ndu[:, pk + 1, r])
-                d = d + a[s2, :, k] * ndu[:, r, pk]
-            ders[:, k, r] = d
-            s1, s2 = s2, s1
-    factor = float(p)
+    ders[:, 0] = B
+    r = np.arange(p + 1)[:, None]
+    a = np.ones((N, p + 1, 1))  # a_0,0 = 1 for every r
+    factor = 1.0
     for k in range(1, min(order, p) + 1):
-        ders[:, k, :] *= factor
-        factor *= p - k
+        pk = p - k
+        m = r - k + np.arange(k + 1)  # index of the degree-pk function met by a_kj, (p + 1, k + 1)
+        valid = (m >= 0) & (m <= pk)
+        mc = np.clip(m, 0, pk)
+        den = right[:, mc + 1] + left[:, pk + 1 - mc]  # knot differences U[i+p+j-k+1] - U[i+j]
+        padded = np.concatenate([np.zeros((N, p + 1, 1)), a, np.zeros((N, p + 1, 1))], axis=2)
+        a = np.zeros((N, p + 1, k + 1))
+        np.divide(padded[:, :, 1:] - padded[:, :, :-1], den, out=a, where=valid & (den != 0))  # 0/0 = 0
+        ders[:, k] = np.einsum("nrj,nrj->nr", a, np.where(valid, kept[pk][:, mc], 0.0))
+        factor *= pk + 1
+        ders[:, k] *= factor
     return ders
 
 

@@ -8,7 +8,9 @@ differential geometry downstream (cross and dot products written out per coordin
 strided last-axis arithmetic.
 
 - Tensor grids: S_kl = B_u^(k) (P B_v^(l)T) with CSR basis matrices (p + 1 non-zeros per row):
-  two sparse-times-dense products per (k, l), the dense work being only the output itself.
+  two sparse-times-dense products per (k, l), the dense work being only the output itself. When
+  a basis is dense anyway (degree + 1 above a quarter of the control points: the report's degree
+  99) dense matrices and BLAS are used instead.
 - Scattered points: gather each point's (p + 1) x (q + 1) local control points and contract.
 Neither loops over points in Python.
 """
@@ -31,17 +33,21 @@ def v_major(net: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(net.transpose(1, 0, 2)).reshape(nv, nu * c)
 
 
-def grid_homogeneous(net_v: np.ndarray, shape: tuple, degree_u: int, knots_u: np.ndarray, degree_v: int,
-                     knots_v: np.ndarray, u: np.ndarray, v: np.ndarray, pairs) -> dict:
-    """Derivatives of the net's coordinates on the tensor grid u x v: {(k, l): (c, Nu, Nv)}.
+def grid_bases(degree: int, knots: np.ndarray, t: np.ndarray, order: int) -> list:
+    """Basis matrices B^(0..order) at ``t``: CSR, or dense when degree + 1 exceeds a quarter of the
+    control points (a dense basis gains nothing from sparse storage)."""
+    n_ctrl = knots.size - degree - 1
+    return list(basis_matrices(degree, knots, t, order, sparse=4 * (degree + 1) < n_ctrl))
 
-    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c).
+
+def grid_homogeneous(net_v: np.ndarray, shape: tuple, Bu: list, Bv: list, pairs) -> dict:
+    """Derivatives of the net's coordinates on a tensor grid: {(k, l): (c, Nu, Nv)}.
+
+    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c); ``Bu``, ``Bv`` the basis
+    matrices of the grid's u and v (:func:`grid_bases`), of orders up to those in ``pairs``.
     """
     nu, _, c = shape
-    Nu, Nv = u.size, v.size
-    pairs = list(pairs)
-    Bu = basis_matrices(degree_u, knots_u, u, max(k for k, _ in pairs), sparse=True)
-    Bv = basis_matrices(degree_v, knots_v, v, max(l for _, l in pairs), sparse=True)
+    Nu, Nv = Bu[0].shape[0], Bv[0].shape[0]
     out = {}
     for l in sorted({l for _, l in pairs}):
         rows = Bv[l] @ net_v  # (Nv, nu * c): the net contracted along v

@@ -18,8 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.fundamental_forms import (SurfaceCurvature, curvature_from_forms,
-                                          curvature_from_normal_sections, raw_normal)
+from ..geometry.fundamental_forms import SurfaceCurvature, curvature_from_forms, curvature_from_normal_sections
 from . import evaluation as ev
 from .quadrature import integrate_converged, span_rule
 from .rational import homogeneous, surface_quotient
@@ -27,6 +26,7 @@ from .validation import check_degree, check_knots, check_order, check_weights, f
 
 _EDGES = ("u0", "u1", "v0", "v1")
 _SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
+_BLOCK_POINTS = 2 ** 18  # quadrature nodes evaluated at once
 _CENTRE_WINDOW = 0.01  # fraction of the domain next to a collapsed edge evaluated relative to its point
 _FIRST = frozenset({(0, 0), (1, 0), (0, 1)})
 _SECOND = frozenset({(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)})
@@ -101,12 +101,19 @@ class NurbsSurface:
         return float(self.knots_v[self.degree_v]), float(self.knots_v[n])
 
     def _find_collapsed_edges(self) -> frozenset:
-        """Edges of the domain that the surface maps to a single point (poles, a droplet's apex)."""
+        """Edges of the domain that the surface maps to a single point (poles, a droplet's apex).
+
+        A row of control points is collapsed when its spread is below 1e-12 of its own size and of
+        the spread of the next row in (a tolerance of the whole net's size would call the contact
+        line of a degree-99 loft, whose interior control points reach 1e12, collapsed).
+        """
         P = self.control_points
-        scale = max(np.abs(P - P[0, 0]).max(), 1e-300)  # the net's size (np.ptp is 7x slower)
-        rows = {"u0": P[0], "u1": P[-1], "v0": P[:, 0], "v1": P[:, -1]}
-        return frozenset(name for name, row in rows.items()
-                         if np.abs(row - row[0]).max() <= 1e-12 * scale)
+
+        def spread(row: np.ndarray) -> float:
+            return float(np.abs(row - row[0]).max())
+        rows = {"u0": (P[0], P[1]), "u1": (P[-1], P[-2]), "v0": (P[:, 0], P[:, 1]), "v1": (P[:, -1], P[:, -2])}
+        return frozenset(name for name, (row, inner) in rows.items()
+                         if spread(row) <= 1e-12 * max(float(np.abs(row).max()), spread(inner), 1e-300))
 
     # ------------------------------------------------------------------ parameters
     def _wrap(self, t: np.ndarray, domain: tuple[float, float], periodic: bool, name: str) -> np.ndarray:
@@ -142,10 +149,9 @@ class NurbsSurface:
         at = lo if edge.endswith("0") else hi
         return np.abs(t - at) <= _CENTRE_WINDOW * (hi - lo)
 
-    def _grid_raw(self, edge, u: np.ndarray, v: np.ndarray, pairs) -> dict:
+    def _grid_raw(self, edge, Bu: list, Bv: list, pairs) -> dict:
         net, net_v = self._net(edge)
-        A = ev.grid_homogeneous(net_v, net.shape, self.degree_u, self.knots_u, self.degree_v, self.knots_v,
-                                u, v, pairs)
+        A = ev.grid_homogeneous(net_v, net.shape, Bu, Bv, pairs)
         D = ev.quotient(A) if self.rational else A
         if edge is not None:
             D[0, 0] = D[0, 0] + self._edge_point(edge)[:, None, None]
@@ -155,13 +161,18 @@ class NurbsSurface:
         """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
         evaluated relative to its point."""
         pairs = ev.closure(pairs)
-        D = self._grid_raw(None, u, v, pairs)
+        Bu = ev.grid_bases(self.degree_u, self.knots_u, u, max(k for k, _ in pairs))
+        Bv = ev.grid_bases(self.degree_v, self.knots_v, v, max(l for _, l in pairs))
+        D = self._grid_raw(None, Bu, Bv, pairs)
         for edge in sorted(self.collapsed_edges):
             along_u = edge[0] == "u"
             near = self._near(edge, u if along_u else v)
             if not near.any():
                 continue
-            part = self._grid_raw(edge, u[near], v, pairs) if along_u else self._grid_raw(edge, u, v[near], pairs)
+            if along_u:
+                part = self._grid_raw(edge, [B[near] for B in Bu], Bv, pairs)
+            else:
+                part = self._grid_raw(edge, Bu, [B[near] for B in Bv], pairs)
             for kl, value in part.items():
                 if along_u:
                     D[kl][:, near] = value
@@ -326,17 +337,21 @@ class NurbsSurface:
 
     # ------------------------------------------------------------------ integrals
     def _integrate(self, integrand, exact_u: int | None = None, exact_v: int | None = None) -> float:
-        """Gauss-Legendre per knot span of ``integrand(d)`` (d: derivatives up to order 1).
+        """Gauss-Legendre per knot span of ``integrand(D)`` (D: S, Su, Sv as (3, Nu, Nv) components).
 
         With ``exact_u``/``exact_v`` (polynomial degrees of the integrand) one rule that is exact is
         used; otherwise the number of points per span grows until the value converges to ~1e-13.
+        The nodes are evaluated in blocks of v columns (about 2^18 points each) to bound memory:
+        an exact rule at degree 99 has 149 nodes per span.
         """
         p, q = self.degree_u, self.degree_v
 
         def integral(n_u: int, n_v: int) -> float:
             xu, wu = span_rule(self.knots_u, p, n_u)
             xv, wv = span_rule(self.knots_v, q, n_v)
-            return float(wu @ integrand(self._grid(xu, xv, 1)) @ wv)
+            step = max(1, _BLOCK_POINTS // xu.size)
+            return float(sum(wu @ integrand(self._grid_components(xu, xv[j:j + step], _FIRST)) @ wv[j:j + step]
+                             for j in range(0, xv.size, step)))
 
         if exact_u is not None and exact_v is not None:
             return integral(max(1, -(-(exact_u + 1) // 2)), max(1, -(-(exact_v + 1) // 2)))
@@ -346,7 +361,10 @@ class NurbsSurface:
 
     def area(self) -> float:
         """Surface area: the integral of |Su x Sv|, Gauss-Legendre per span, converged to ~1e-13."""
-        return self._integrate(lambda d: np.linalg.norm(raw_normal(d), axis=-1))
+        def integrand(D):
+            n = _cross(D[1, 0], D[0, 1])
+            return np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
+        return self._integrate(integrand)
 
     def volume(self) -> float:
         """Signed volume between the surface and the plane z = 0 (divergence theorem).
@@ -356,9 +374,9 @@ class NurbsSurface:
         points away from the enclosed region. Exact to rounding for polynomial surfaces (the
         integrand has degree 3p - 1 in u and 3q - 1 in v), converged to ~1e-13 for rational ones.
         """
-        def integrand(d):
-            s, su, sv = d[..., 0, 0, :], d[..., 1, 0, :], d[..., 0, 1, :]
-            return s[..., 2] * (su[..., 0] * sv[..., 1] - sv[..., 0] * su[..., 1])
+        def integrand(D):
+            s, su, sv = D[0, 0], D[1, 0], D[0, 1]
+            return s[2] * (su[0] * sv[1] - sv[0] * su[1])
         if self.rational:
             return self._integrate(integrand)
         return self._integrate(integrand, 3 * self.degree_u - 1, 3 * self.degree_v - 1)
