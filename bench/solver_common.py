@@ -42,7 +42,7 @@ def git_revision(repo: str) -> str:
                                capture_output=True, text=True).stdout.strip()
         return head + ("+dirty" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
-        return "unknown"
+        return "unknown (not a git checkout)"
 
 
 def machine_lines(extra: dict | None = None) -> list[str]:
@@ -53,6 +53,7 @@ def machine_lines(extra: dict | None = None) -> list[str]:
         "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
         "cpu": f"{cpu_model()} ({os.cpu_count()} logical cores, nproc {len(os.sched_getaffinity(0))})",
         "load average (1, 5, 15 min)": " ".join(f"{x:.2f}" for x in os.getloadavg()),
+        "droplet revision": git_revision(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
         "python": sys.version.split()[0],
         "numpy": numpy.__version__,
         "scipy": scipy.__version__,
