@@ -21,11 +21,9 @@ def show(obj, drop) -> None:
 
 
 def use_attribute_colors(context) -> None:
-    """Solid shading with attribute colours in every 3D view of the open windows (all screens in
-    background mode), and for Workbench renders of the scene."""
-    wm = getattr(context, "window_manager", None)
-    screens = [w.screen for w in wm.windows] if wm is not None and len(wm.windows) else list(bpy.data.screens)
-    for screen in screens:
+    """Attribute colours for solid shading in every 3D view (of every workspace, so switching
+    workspaces keeps them; wireframe views become solid), and for Workbench renders of the scene."""
+    for screen in bpy.data.screens:
         for area in screen.areas:
             if area.type != "VIEW_3D":
                 continue

@@ -57,10 +57,11 @@ def surface_of(obj):
 
 
 def cage_of(obj):
-    """The control-grid object of a droplet surface (None if the user deleted it)."""
+    """The control-grid object of a droplet surface (None if the user deleted it: a deleted object
+    may linger in bpy.data while our pointer uses it, but it is in no collection any more)."""
     partner = obj.droplet.partner
     if partner is not None and partner.type == "MESH" and partner.droplet.role == "CAGE" \
-            and partner.name in bpy.data.objects:
+            and len(partner.users_collection) > 0:
         return partner
     return None
 

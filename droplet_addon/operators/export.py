@@ -25,6 +25,7 @@ class DROPLET_OT_export_history(bpy.types.Operator, ExportHelper):
     """Export the relaxation history (one CSV row per solver step: energy, volume, contact angle, ...)"""
     bl_idname = "droplet.export_history"
     bl_label = "Export History (CSV)"
+    bl_options = {"REGISTER"}
     filename_ext = ".csv"
     filter_glob: StringProperty(default="*.csv", options={"HIDDEN"})
 
@@ -66,6 +67,7 @@ class DROPLET_OT_export_nurbs(bpy.types.Operator, ExportHelper):
     """Export the droplet's NURBS surface (control points, weights, knots, degrees) as JSON"""
     bl_idname = "droplet.export_nurbs"
     bl_label = "Export NURBS (JSON)"
+    bl_options = {"REGISTER"}
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
 

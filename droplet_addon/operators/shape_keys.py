@@ -38,8 +38,9 @@ class DROPLET_OT_bake(SolverProperties, bpy.types.Operator):
         obj = store.active_droplet(context)
         try:
             self.sync_settings(obj)
+            start = store.load(obj)
             solver = solver_for(obj)
-            states = [solver.state]
+            states = [start]  # key 0 is what the user sees now (the solver first restores the volume)
             solver.run(callback=lambda s: states.append(s.state))
             chosen = pick(len(states), self.max_keys)
             frames = []
@@ -48,7 +49,6 @@ class DROPLET_OT_bake(SolverProperties, bpy.types.Operator):
             names = [f"{bake.KEY_PREFIX}step {index}" for index in chosen]
             start = context.scene.frame_start
             bake.write(obj, frames, names, start, self.frames_per_key)
-            store.tessellator(obj, states[0])  # the cache follows the droplet's own (unchanged) state again
         except USER_ERRORS as exc:
             return fail(self, exc)
         last = start + self.frames_per_key * (len(frames) - 1)

@@ -1,0 +1,114 @@
+"""The built packages: manifest rules, one validated zip per platform with the right wheels, the
+legacy zip, and a fresh Blender process that loads the engine with the *bundled* scipy."""
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+import tomllib
+import zipfile
+
+import pytest
+
+from addon_helpers import ROOT, extension_zip
+
+pytestmark = pytest.mark.bpy
+
+MANIFEST = tomllib.loads((ROOT / "blender_manifest.toml").read_text())
+VERSION = MANIFEST["version"]
+PLATFORM_TAGS = {"linux_x64": "manylinux", "windows_x64": "win_amd64", "macos_arm64": "arm64",
+                 "macos_x64": "macosx_10_13_x86_64"}
+
+
+def test_manifest_follows_blenders_rules():
+    assert MANIFEST["id"] == "droplet" and MANIFEST["type"] == "add-on"
+    major, minor, patch = (int(x) for x in VERSION.split("."))  # semver, three numbers
+    assert len(MANIFEST["tagline"]) <= 64 and MANIFEST["tagline"][-1].isalnum()
+    assert MANIFEST["license"] == ["SPDX:GPL-3.0-or-later"]
+    assert MANIFEST["blender_version_min"] == "4.2.0"
+    assert set(MANIFEST["platforms"]) == {"linux-x64", "windows-x64", "macos-arm64", "macos-x64"}
+    wheels = MANIFEST["wheels"]
+    assert not any("numpy" in w for w in wheels)
+    for tag in ("manylinux", "win_amd64", "macosx_12_0_arm64", "macosx_10_13_x86_64"):
+        assert {py for w in wheels if tag in w for py in ("cp311", "cp313") if f"-{py}-" in w} == {"cp311", "cp313"}
+
+
+@pytest.mark.parametrize("platform", sorted(PLATFORM_TAGS))
+def test_each_platform_zip_has_engine_addon_and_its_own_two_wheels(platform, bpy):
+    path = ROOT / "dist" / f"droplet-{VERSION}-{platform}.zip"
+    assert path.exists(), f"{path} missing: run make extension"
+    names = zipfile.ZipFile(path).namelist()
+    assert "__init__.py" in names and "blender_manifest.toml" in names
+    assert "droplet_addon/__init__.py" in names and "engine/droplet/__init__.py" in names
+    wheels = [n for n in names if n.endswith(".whl")]
+    assert len(wheels) == 2 and all(PLATFORM_TAGS[platform] in w for w in wheels)
+    assert {w.split("-")[2] for w in wheels} == {"cp311", "cp313"}
+    assert not any("__pycache__" in n or n.startswith("tests/") for n in names)
+    scripts = bpy.utils.system_resource("SCRIPTS")
+    tool = f"{scripts}/addons_core/bl_pkg/cli/blender_ext.py"
+    tags = f"{scripts}/modules/_bpy_internal/extensions/tags.py"
+    proc = subprocess.run([sys.executable, tool, "validate", "--valid-tags", tags, str(path)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_legacy_zip_has_bl_info_and_no_wheels():
+    path = ROOT / "dist" / f"droplet-legacy-{VERSION}.zip"
+    assert path.exists(), f"{path} missing: run make extension"
+    zf = zipfile.ZipFile(path)
+    names = zf.namelist()
+    assert all(n.startswith("droplet/") for n in names)
+    assert "droplet/engine/droplet/solvers/__init__.py" in names and "droplet/droplet_addon/panel.py" in names
+    assert not any(n.endswith(".whl") or n.endswith("blender_manifest.toml") for n in names)
+    tree = ast.parse(zf.read("droplet/__init__.py"))
+    info = next(ast.literal_eval(node.value) for node in tree.body
+                if isinstance(node, ast.Assign) and getattr(node.targets[0], "id", "") == "bl_info")
+    assert info["blender"] == (3, 4, 0) and ".".join(map(str, info["version"])) == VERSION
+
+
+def test_a_fresh_process_uses_the_bundled_scipy(profile):
+    code = (
+        "import sys; sys.path.insert(0, %r)\n"
+        "from pathlib import Path\n"
+        "from packaging.install import enable\n"
+        "enable(Path(%r))\n"
+        "import bpy, scipy\n"
+        "bpy.ops.wm.read_homefile(use_empty=True)\n"
+        "assert bpy.ops.droplet.create() == {'FINISHED'}\n"
+        "print('SCIPY', scipy.__version__, scipy.__file__)\n"
+        "print('ENGINE', sys.modules['bl_ext.user_default.droplet.engine'].__file__)\n"
+    ) % (str(ROOT), str(profile))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd="/")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    lines = dict(line.split(" ", 1) for line in proc.stdout.splitlines() if line.startswith(("SCIPY", "ENGINE")))
+    version, where = lines["SCIPY"].split(" ", 1)
+    assert version == "1.15.3"
+    assert where.startswith(str(profile / "extensions" / ".local")), where
+    assert lines["ENGINE"].startswith(str(profile / "extensions" / "user_default" / "droplet" / "engine"))
+
+
+def test_every_operator_and_panel_is_registered(bpy):
+    for name in ("create", "perturb", "relax", "step", "reset", "bake", "bake_clear", "export_history",
+                 "export_nurbs"):
+        assert hasattr(bpy.types, f"DROPLET_OT_{name}"), name
+        assert "REGISTER" in getattr(bpy.types, f"DROPLET_OT_{name}").bl_options
+    undoable = ("create", "perturb", "relax", "step", "reset", "bake", "bake_clear")
+    assert all("UNDO" in getattr(bpy.types, f"DROPLET_OT_{n}").bl_options for n in undoable)
+    labels = [getattr(bpy.types, f"DROPLET_PT_{n}") for n in ("create", "perturb", "physics", "run", "display",
+                                                               "export")]
+    assert [p.bl_label for p in labels] == ["Create", "Perturb", "Physics", "Run", "Display", "Export"]
+    assert {(p.bl_space_type, p.bl_region_type, p.bl_category) for p in labels} == {("VIEW_3D", "UI", "Droplet")}
+
+
+def test_addon_limits_mirror_the_engine(addon):
+    eng = sys.modules[f"{addon.__name__}.engine.droplet"] if f"{addon.__name__}.engine.droplet" in sys.modules \
+        else __import__(f"{addon.__name__}.engine.droplet", fromlist=["x"])
+    limits = __import__(f"{addon.__name__}.droplet_addon.limits", fromlist=["x"])
+    assert limits.GRID == eng.GRID_RANGE
+    assert limits.YOUNG_ANGLE_DEG == eng.YOUNG_ANGLE_RANGE
+    assert limits.GRAVITY == eng.GRAVITY_RANGE
+
+
+def test_the_zip_under_test_is_the_built_one(profile):
+    installed = profile / "extensions" / "user_default" / "droplet" / "droplet_addon" / "store.py"
+    assert installed.read_bytes() == zipfile.ZipFile(extension_zip()).read("droplet_addon/store.py")
