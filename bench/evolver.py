@@ -20,7 +20,9 @@ import gzip
 import json
 import math
 import os
+import pty
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -100,31 +102,56 @@ def evolver_script(recipe: str, levels: int, prelude: tuple[str, ...] = ()) -> s
 
 
 def run_evolver(datafile: str, script: str) -> dict:
-    """One Evolver process: the stages it printed and its wall time including start-up."""
+    """One Evolver process: the stages it printed, each with its wall time and CPU time.
+
+    Evolver's ``clock`` is its process CPU time; the wall time of a stage is when its line
+    arrives here, read through a pseudo-terminal so that Evolver's stdio flushes every line.
+    Both count from the process start (datafile parsing included).
+    """
     cmd = os.path.join(os.path.dirname(datafile), "bench.cmd")
     with open(cmd, "w") as fh:
         fh.write(script)
+    master, slave = pty.openpty()
     t0 = time.perf_counter()
-    proc = subprocess.run([EVOLVER, "-x", "-f", cmd, datafile], stdin=subprocess.DEVNULL,
-                          capture_output=True, text=True, cwd=os.path.dirname(datafile))
+    proc = subprocess.Popen([EVOLVER, "-x", "-f", cmd, datafile], stdin=subprocess.DEVNULL, stdout=slave,
+                            stderr=slave, cwd=os.path.dirname(datafile))
+    os.close(slave)
+    lines, pending = [], b""
+    while True:
+        try:
+            chunk = os.read(master, 1 << 16)
+        except OSError:  # EIO: the child closed the terminal
+            chunk = b""
+        if not chunk:
+            break
+        now = time.perf_counter() - t0
+        pending += chunk
+        *done, pending = pending.split(b"\n")
+        lines += [(now, ln.decode(errors="replace").rstrip("\r")) for ln in done]
+    os.close(master)
+    status = proc.wait()
     wall = time.perf_counter() - t0
     stages = []
-    for m in _STAGE.finditer(proc.stdout):
-        label, nv, energy, zmax, volume, area, clock = m.groups()
-        stages.append({"stage": label, "vertices": int(nv), "energy": float(energy), "apex": float(zmax),
-                       "volume": float(volume), "facet_area": float(area), "clock": float(clock)})
-    if proc.returncode != 0 or not stages:
-        tail = (proc.stdout[-300:] + proc.stderr[-300:]).strip()
-        raise RuntimeError(f"Evolver failed (status {proc.returncode}): {tail}")
+    for stamp, line in lines:
+        m = _STAGE.search(line)
+        if m:
+            label, nv, energy, zmax, volume, area, clock = m.groups()
+            stages.append({"stage": label, "vertices": int(nv), "energy": float(energy), "apex": float(zmax),
+                           "volume": float(volume), "facet_area": float(area), "cpu_s": float(clock),
+                           "wall_s": stamp})
+    if status != 0 or not stages:
+        tail = "\n".join(ln for _, ln in lines[-6:])
+        raise RuntimeError(f"Evolver failed (status {status}): {tail}")
     return {"stages": stages, "wall_s": wall}
 
 
 def evolver_curve(datafile: str, recipe: str, levels: int, repeats: int) -> dict:
-    """Median clock per stage over ``repeats`` processes, errors against the hemisphere."""
+    """Median wall and CPU time per stage over ``repeats`` processes, errors against the hemisphere."""
     runs = [run_evolver(datafile, evolver_script(recipe, levels)) for _ in range(repeats)]
     stages = runs[0]["stages"]
     for i, st in enumerate(stages):
-        st["time_s"] = statistics.median(r["stages"][i]["clock"] for r in runs)
+        st["time_s"] = statistics.median(r["stages"][i]["wall_s"] for r in runs)
+        st["cpu_s"] = statistics.median(r["stages"][i]["cpu_s"] for r in runs)
         st.update(errors(st["energy"], st["apex"]))
     return {"recipe": recipe, "stages": stages, "wall_s": statistics.median(r["wall_s"] for r in runs),
             "time_to_target": time_to_target(stages)}
@@ -171,26 +198,27 @@ def engine_curve(grid: int, degree: int, start_angle: float, amplitude: float, w
     drop = engine_start(grid, degree, start_angle, amplitude, width)
     build = time.perf_counter() - t0
     options = {"max_steps": max_steps} | ({} if tol is None else {"tol": tol})
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     solver = make_solver(drop, **options)
-    setup = time.perf_counter() - t0
-    clock, diag_time, rows = setup, 0.0, []
+    setup, setup_cpu = time.perf_counter() - t0, time.process_time() - c0
+    clock, cpu, diag_time, rows = setup, setup_cpu, 0.0, []
 
     def sample():
         nonlocal diag_time
         t = time.perf_counter()
         d = solver.diagnostics
         diag_time += time.perf_counter() - t
-        rows.append({"step": solver.steps, "time_s": clock, "energy": d.energy, "apex": d.apex_height,
-                     **errors(d.energy, d.apex_height)})
+        rows.append({"step": solver.steps, "time_s": clock, "cpu_s": cpu, "energy": d.energy,
+                     "apex": d.apex_height, **errors(d.energy, d.apex_height)})
     sample()
     while not solver.done:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         solver.step()
         clock += time.perf_counter() - t
+        cpu += time.process_time() - c
         sample()
     return {"grid": grid, "degree": degree, "rows": rows, "build_s": build, "setup_s": setup,
-            "solve_s": clock, "diagnostics_s": diag_time, "steps": solver.steps,
+            "solve_s": clock, "solve_cpu_s": cpu, "diagnostics_s": diag_time, "steps": solver.steps,
             "converged": solver.converged,
             "message": solver.message, "time_to_target": time_to_target(rows)}
 
@@ -224,13 +252,14 @@ def engine_process(grid: int, degree: int, start_angle: float, perturb: float) -
     cmd = [sys.executable, "-m", "engine", "relax", "--grid", str(grid), "--degree", str(degree),
            "--contact-line", "free", "--base-radius", repr(base), "--volume", "1", "--young-angle", "90",
            "--perturb", repr(perturb), "--seed", "0", "--json"]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), child_cpu()
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, child_cpu() - c0
     if proc.returncode != 0:
         raise RuntimeError(f"engine relax failed: {proc.stderr.strip()}")
     out = json.loads(proc.stdout.strip().splitlines()[-1])
-    return {"wall_s": wall, "solver_s": out["wall_s"], "steps": out["steps"], "converged": out["converged"],
+    return {"wall_s": wall, "cpu_s": cpu, "solver_s": out["wall_s"], "steps": out["steps"],
+            "converged": out["converged"],
             **errors(out["energy"], out["apex_height"]), "command": " ".join(cmd[1:])}
 
 
@@ -277,17 +306,19 @@ def plot(path: str, evolver: list[dict], engine: list[dict]) -> str | None:
 
 
 def evolver_table(ev: dict) -> str:
-    rows = [[s["stage"], s["vertices"], ms(s["time_s"]), f"{s['energy']:.10f}", sci(s["energy_err"]),
-             f"{s['apex']:.8f}", sci(s["apex_err"]), f"{s['volume']:.8f}"] for s in ev["stages"]]
-    headers = ["stage", "vertices", "clock ms", "total_energy", "E rel err", "max z", "h rel err", "volume"]
+    rows = [[s["stage"], s["vertices"], ms(s["time_s"]), ms(s["cpu_s"]), f"{s['energy']:.10f}",
+             sci(s["energy_err"]), f"{s['apex']:.8f}", sci(s["apex_err"]), f"{s['volume']:.8f}"]
+            for s in ev["stages"]]
+    headers = ["stage", "vertices", "wall ms", "cpu ms", "total_energy", "E rel err", "max z", "h rel err",
+               "volume"]
     return table(headers, rows)
 
 
 def engine_table(run: dict, every: int = 1) -> str:
-    rows = [[r["step"], ms(r["time_s"]), f"{r['energy']:.10f}", sci(r["energy_err"]), f"{r['apex']:.8f}",
-             sci(r["apex_err"])] for i, r in enumerate(run["rows"])
+    rows = [[r["step"], ms(r["time_s"]), ms(r["cpu_s"]), f"{r['energy']:.10f}", sci(r["energy_err"]),
+             f"{r['apex']:.8f}", sci(r["apex_err"])] for i, r in enumerate(run["rows"])
             if i % every == 0 or i == len(run["rows"]) - 1]
-    return table(["step", "solver ms", "energy", "E rel err", "apex", "h rel err"], rows)
+    return table(["step", "wall ms", "cpu ms", "energy", "E rel err", "apex", "h rel err"], rows)
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -325,7 +356,8 @@ def evolver_side(mound: str, args) -> dict:
           f"(rel. err {abs(e_inf - E_HEMI) / E_HEMI:.1e}).")
     print(f"At angle := 60, level 5: E = {check['energy_at_60']:.6f} (free cap: 2.604699), max z = "
           f"{check['apex_at_60']:.6f} (0.575882), wall term {check['wall_term_at_60']:.4f} = -cos(60) A_sl\n")
-    return {"curves": curves, "lean": lean, "check": check, "startup_s": statistics.median(startup)}
+    return {"curves": curves, "lean": lean, "check": check, "startup_s": statistics.median(startup),
+            "mound": mound}
 
 
 def engine_side(args) -> list[dict]:
@@ -350,45 +382,75 @@ def engine_side(args) -> list[dict]:
     return runs
 
 
-def _hit(x: dict) -> float | None:
-    return x["time_to_target"]["time_s"] if x["time_to_target"] else None
+def _hit(x: dict, key: str = "time_s") -> float | None:
+    return x["time_to_target"][key] if x["time_to_target"] else None
 
 
-def ratio_report(evolver: list[dict], engine: list[dict], repeats: int) -> tuple[float | None, dict | None]:
-    """The time-to-target table and the ratio of the best of each side."""
+def ratio_report(evolver: list[dict], engine: list[dict], repeats: int) -> dict:
+    """The time-to-target table and the ratios of the best of each side, in wall and CPU time."""
     rows = [[f"Evolver {ev['recipe']}", (ev["time_to_target"] or {}).get("stage", "-"), ms(_hit(ev)),
-             sci(ev["stages"][-1]["energy_err"]), sci(ev["stages"][-1]["apex_err"])] for ev in evolver]
+             ms(_hit(ev, "cpu_s")), sci(ev["stages"][-1]["energy_err"]), sci(ev["stages"][-1]["apex_err"])]
+            for ev in evolver]
     rows += [[f"engine {r['grid']}x{r['grid']} p{r['degree']}",
               f"step {r['time_to_target']['step']}" if r["time_to_target"] else "-", ms(_hit(r)),
-              sci(r["rows"][-1]["energy_err"]), sci(r["rows"][-1]["apex_err"])] for r in engine]
+              ms(_hit(r, "cpu_s")), sci(r["rows"][-1]["energy_err"]), sci(r["rows"][-1]["apex_err"])]
+             for r in engine]
     print(f"### time to {TARGET:g} in both energy and apex height (median of {repeats})\n")
-    print(table(["solver", "reached at", "time ms", "final E err", "final h err"], rows) + "\n")
-    ev_best = min((_hit(ev) for ev in evolver if _hit(ev)), default=None)
-    best = min((r for r in engine if _hit(r)), key=_hit, default=None)
-    ratio = ev_best / _hit(best) if ev_best and best else None
-    print(f"best Evolver {ms(ev_best)} ms, best engine {ms(best and _hit(best))} ms: engine faster by "
-          f"{'-' if ratio is None else f'{ratio:.1f}x'} (goal >= 50x)\n")
-    return ratio, best
+    print(table(["solver", "reached at", "wall ms", "cpu ms", "final E err", "final h err"], rows) + "\n")
+    out = {}
+    for key, name in (("time_s", "wall"), ("cpu_s", "CPU")):
+        ev_best = min((_hit(ev, key) for ev in evolver if ev["time_to_target"]), default=None)
+        best = min((r for r in engine if r["time_to_target"]), key=lambda r: _hit(r, key), default=None)
+        ratio = ev_best / _hit(best, key) if ev_best and best else None
+        out[name] = {"evolver_s": ev_best, "engine_s": best and _hit(best, key), "ratio": ratio,
+                     "grid": best and best["grid"]}
+        print(f"{name} time: best Evolver {ms(ev_best)} ms, best engine {ms(best and _hit(best, key))} ms "
+              f"({best and best['grid']}x{best and best['grid']}): engine faster by "
+              f"{'-' if ratio is None else f'{ratio:.1f}x'} (goal >= 50x)")
+    print()
+    return out
 
 
-def process_report(ev: dict, best: dict | None, args) -> list[dict]:
-    """Whole processes: Evolver's lean recipe against ``python -m engine relax`` on the best grid."""
-    grid = best["grid"] if best else 16
-    proc = [engine_process(grid, args.degree, args.start_angle, args.bump) for _ in range(args.repeats)]
+def child_cpu() -> float:
+    """User + system CPU seconds of all waited-for child processes so far."""
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
+def process_report(ev: dict, engine: list[dict], args) -> list[dict]:
+    """Whole processes: Evolver's lean recipe against ``python -m engine relax`` on the fastest grid
+    whose command-line run (its own perturbation, default tolerance) also meets the target."""
+    candidates = sorted((r for r in engine if r["time_to_target"]), key=_hit) or engine
+    for run in candidates:
+        grid = run["grid"]
+        proc = [engine_process(grid, args.degree, args.start_angle, args.bump) for _ in range(args.repeats)]
+        p = sorted(proc, key=lambda r: r["wall_s"])[len(proc) // 2]
+        if p["energy_err"] < TARGET and p["apex_err"] < TARGET:
+            break
+        print(f"python -m engine relax --grid {grid}: errors {sci(p['energy_err'])}, {sci(p['apex_err'])} "
+              f"miss the target" + ("; trying the next grid" if run is not candidates[-1] else ""))
     startup = statistics.median(python_startup() for _ in range(args.repeats))
-    p = sorted(proc, key=lambda r: r["wall_s"])[len(proc) // 2]
+    with tempfile.TemporaryDirectory(prefix="bench-evolver-") as work:
+        datafile = mound_copy(work, ev["mound"])
+        runs = []
+        for _ in range(args.repeats):
+            c0 = child_cpu()
+            wall = run_evolver(datafile, evolver_script("lean", args.levels))["wall_s"]
+            runs.append((wall, child_cpu() - c0))
+    ev_wall, ev_cpu = sorted(runs)[len(runs) // 2]
     lean = ev["lean"]
     print("### whole process, wall clock including start-up (median)\n")
-    print(table(["process", "wall ms", "of which solving ms", "E rel err", "h rel err"], [
-        [f"evolver-nox-d, recipe 'lean' to level {args.levels}", ms(lean["wall_s"]), ms(_hit(lean)),
+    print(table(["process", "wall ms", "cpu ms", "solving ms (wall)", "E rel err", "h rel err"], [
+        [f"evolver-nox-d, recipe 'lean' to level {args.levels}", ms(ev_wall), ms(ev_cpu), ms(_hit(lean)),
          sci(lean["stages"][-1]["energy_err"]), sci(lean["stages"][-1]["apex_err"])],
-        ["evolver-nox-d start-up only (load mound.fe, q)", ms(ev["startup_s"]), "-", "-", "-"],
-        [f"python -m engine relax --grid {grid} (3 random bumps)", ms(p["wall_s"]), ms(p["solver_s"]),
-         sci(p["energy_err"]), sci(p["apex_err"])],
-        ["python -c 'import engine.droplet'", ms(startup), "-", "-", "-"],
+        ["evolver-nox-d start-up only (load mound.fe, q)", ms(ev["startup_s"]), "-", "-", "-", "-"],
+        [f"python -m engine relax --grid {grid} (3 random bumps)", ms(p["wall_s"]), ms(p["cpu_s"]),
+         ms(p["solver_s"]), sci(p["energy_err"]), sci(p["apex_err"])],
+        ["python -c 'import engine.droplet'", ms(startup), "-", "-", "-", "-"],
     ]) + "\n")
     print(f"engine command: python {p['command']} ({p['steps']} steps, converged {p['converged']}); "
-          f"whole process Evolver / engine = {lean['wall_s'] / p['wall_s']:.2f}x\n")
+          f"whole process Evolver / engine = {ev_wall / p['wall_s']:.2f}x wall, "
+          f"{ev_cpu / p['cpu_s']:.2f}x CPU\n")
     return proc
 
 
@@ -400,8 +462,8 @@ def main(argv: list[str] | None = None) -> int:
           f"target {TARGET:g} relative in energy and apex height\n")
     ev = evolver_side(mound, args)
     engine = engine_side(args)
-    ratio, best = ratio_report(ev["curves"], engine, args.repeats)
-    proc = process_report(ev, best, args)
+    ratio = ratio_report(ev["curves"], engine, args.repeats)
+    proc = process_report(ev, engine, args)
     png = plot(args.plot, ev["curves"], engine)
     print(f"plot: {png or 'skipped (matplotlib missing)'}")
     if args.json:
