@@ -26,13 +26,19 @@ class InputError(ValueError):
     """Bad input from the user or a script: the message names the parameter and the allowed range."""
 
 
+_SLACK = 1e-6  # Blender float properties are single precision: 1e-14 comes back as 9.99999e-15
+
+
 def check_range(name: str, value: float, bounds: tuple[float, float], unit: str = "") -> float:
+    """``value`` if it lies in ``bounds`` (to single precision), else InputError naming ``name`` and the range."""
     lo, hi = bounds
     suffix = f" {unit}" if unit else ""
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and lo <= value <= hi):
+    lo_ok = lo - _SLACK * abs(lo)
+    hi_ok = hi + _SLACK * abs(hi)
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and lo_ok <= value <= hi_ok):
         raise InputError(f"{name} must lie in [{lo:g}, {hi:g}]{suffix}, got {value:g}{suffix}"
                          if isinstance(value, (int, float)) else f"{name} must be a number, got {value!r}")
-    return value
+    return min(max(value, lo), hi) if isinstance(value, float) else value
 
 
 def check_angle(name: str, radians: float, bounds_deg: tuple[float, float]) -> float:

@@ -51,7 +51,10 @@ def build_cage(mesh, grid) -> None:
     mesh.vertices.foreach_set("co", np.asarray(grid.vertices, dtype=np.float32).ravel())
     mesh.edges.add(len(grid.edges))
     mesh.edges.foreach_set("vertices", np.asarray(grid.edges, dtype=np.int32).ravel())
-    mesh.update()
+    try:
+        mesh.update(calc_edges_loose=True)  # Blender < 3.5 draws loose edges only when flagged
+    except TypeError:
+        mesh.update()
 
 
 # ----------------------------------------------------------------- per-step writes

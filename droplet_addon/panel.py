@@ -87,8 +87,12 @@ class DROPLET_PT_physics(_NeedsDroplet, bpy.types.Panel):
         layout.use_property_split = True
         layout.use_property_decorate = False
         layout.enabled = running.session_of(obj) is None
-        for name in ("method", "contact_line", "young_angle", "gravity", "tolerance", "max_steps"):
+        for name in ("method", "contact_line", "young_angle", "gravity"):
             layout.prop(s, name)
+        row = layout.row(align=True)
+        row.prop(s, "tolerance")
+        row.label(text=f"{s.tolerance:.1e}")  # the field shows at most 6 decimals
+        layout.prop(s, "max_steps")
         row = layout.row()
         row.label(text="Target Volume")
         row.label(text=f"{s.target_volume:.6g}")

@@ -54,15 +54,21 @@ def test_lightness_rises_to_the_mean_and_falls_after_it():
     assert rgba[0, 2] > rgba[0, 0] and rgba[-1, 0] > rgba[-1, 2]  # blue end, red end
 
 
-def test_auto_legend_is_min_mean_max_of_the_values():
+def test_auto_legend_spans_the_2nd_to_98th_percentile_around_the_mean():
     rng = np.random.default_rng(3)
-    v = rng.normal(1.0, 0.01, 500)
+    v = rng.normal(1.0, 0.01, 501)
+    v[:3] = [5.0, -4.0, 7.0]  # spikes do not stretch the range
     colors, legend = curvature_colors(v, "mean", "auto")
-    assert (legend.low, legend.high) == (v.min(), v.max())
+    s = np.sort(v)
+    # numpy's default percentile: linear between order statistics at rank p/100 (n - 1)
+    rank_lo, rank_hi = 0.02 * 500, 0.98 * 500
+    assert legend.low == pytest.approx(s[int(rank_lo)] + (rank_lo % 1) * (s[int(rank_lo) + 1] - s[int(rank_lo)]))
+    assert legend.high == pytest.approx(s[int(rank_hi)] + (rank_hi % 1) * (s[int(rank_hi) + 1] - s[int(rank_hi)]))
     assert legend.center == pytest.approx(v.mean(), rel=1e-15)
-    i_lo, i_hi = np.argmin(v), np.argmax(v)
-    np.testing.assert_allclose(colors[i_lo], legend.colors[0], atol=1e-7)
-    np.testing.assert_allclose(colors[i_hi], legend.colors[2], atol=1e-7)
+    assert legend.low < v.mean() < legend.high < 1.1
+    np.testing.assert_allclose(colors[:3], legend.colors[[2, 0, 2]], atol=1e-7)  # spikes saturate
+    inside = (v > legend.low) & (v < legend.high)
+    assert inside.mean() == pytest.approx(0.96, abs=0.01)
 
 
 def test_fixed_range_saturates_outside():

@@ -7,8 +7,9 @@ full blue, the mean to the neutral middle, the high end to full red, so the mean
 neutral colour even when the range is lopsided. Colours are returned in linear RGB (what
 Blender's FLOAT_COLOR attributes store), with alpha 1.
 
-Range: "auto" uses the field's own minimum and maximum, "fixed" the given (low, high); values
-outside a fixed range saturate. A field that is constant (a perfect sphere's mean curvature)
+Range: "auto" spans the field's 2nd to 98th percentile (a few spikes, typically at the contact
+line of a perturbed droplet, would otherwise wash the rest of the surface out to white), "fixed"
+the given (low, high); values outside the range saturate. A field that is constant (a perfect sphere's mean curvature)
 gets the neutral colour everywhere instead of amplified rounding noise.
 """
 from __future__ import annotations
@@ -32,6 +33,7 @@ _COOL_WARM_SRGB = np.array([
     [0.887, 0.441, 0.337],
     [0.706, 0.016, 0.150],
 ])
+AUTO_PERCENTILES = (2.0, 98.0)
 _RELATIVE_FLAT = 1e-9  # a range narrower than this times the field's magnitude counts as constant
 
 
@@ -63,7 +65,8 @@ def _check_kind(kind: str) -> str:
 
 def legend_for(values: np.ndarray, kind: str = "mean", mode: str = "auto",
                fixed: tuple[float, float] | None = None) -> ColorLegend:
-    """The legend of ``values``: centre = their mean; low/high = their min/max ("auto") or ``fixed``."""
+    """The legend of ``values``: centre = their mean; low/high = their 2nd/98th percentiles ("auto",
+    widened to include the mean) or ``fixed`` (the mean clamped into it)."""
     _check_kind(kind)
     v = np.asarray(values, dtype=float).ravel()
     v = v[np.isfinite(v)]
@@ -71,7 +74,8 @@ def legend_for(values: np.ndarray, kind: str = "mean", mode: str = "auto",
         raise ValueError("values: no finite curvature values to colour")
     center = float(v.mean())
     if mode == "auto":
-        low, high = float(v.min()), float(v.max())
+        low, high = (float(x) for x in np.percentile(v, AUTO_PERCENTILES))
+        low, high = min(low, center), max(high, center)
     elif mode == "fixed":
         if fixed is None or len(fixed) != 2 or not all(np.isfinite(fixed)) or not fixed[0] < fixed[1]:
             raise ValueError(f"range: a fixed range needs finite low < high, got {fixed}")

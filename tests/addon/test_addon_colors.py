@@ -43,13 +43,15 @@ def test_automatic_legend_is_the_range_of_the_shown_curvature(bpy, kind):
     values = field(obj, kind)
     s = obj.droplet
     assert s.legend_kind == kind.lower()
-    assert s.legend_low == pytest.approx(values.min(), rel=1e-5, abs=1e-6)
-    assert s.legend_high == pytest.approx(values.max(), rel=1e-5, abs=1e-6)
+    lo, hi = np.percentile(values, [2, 98])                 # the automatic range: 2nd to 98th percentile
+    assert s.legend_low == pytest.approx(lo, rel=1e-5, abs=1e-6)
+    assert s.legend_high == pytest.approx(hi, rel=1e-5, abs=1e-6)
     assert s.legend_center == pytest.approx(values.mean(), rel=1e-5, abs=1e-6)
     assert s.legend_low < s.legend_center < s.legend_high
     c = colors(obj.data)
-    np.testing.assert_allclose(c[np.argmin(values)], s.color_low, atol=2e-3)    # full blue at the minimum
-    np.testing.assert_allclose(c[np.argmax(values)], s.color_high, atol=2e-3)   # full red at the maximum
+    np.testing.assert_allclose(c[values <= lo], np.broadcast_to(s.color_low, c[values <= lo].shape), atol=2e-3)
+    np.testing.assert_allclose(c[values >= hi], np.broadcast_to(s.color_high, c[values >= hi].shape), atol=2e-3)
+    assert abs(np.mean((values > lo) & (values < hi)) - 0.96) < 0.01
     assert s.color_low[2] > s.color_low[0] and s.color_high[0] > s.color_high[2]
     # ordering: a vertex with a larger value is never bluer in the warm half
     warm = values > s.legend_center
@@ -69,7 +71,7 @@ def test_fixed_range_is_shown_and_saturates(bpy):
     np.testing.assert_allclose(c[H >= 1.1], np.broadcast_to(s.color_high, c[H >= 1.1].shape), atol=1e-6)
     np.testing.assert_allclose(c[H <= 0.9], np.broadcast_to(s.color_low, c[H <= 0.9].shape), atol=1e-6)
     s.range_mode = "AUTO"
-    assert s.legend_high == pytest.approx(H.max(), rel=1e-5)
+    assert s.legend_high == pytest.approx(np.percentile(H, 98), rel=1e-5)
 
 
 def test_colours_follow_the_relaxation(bpy):
@@ -78,7 +80,7 @@ def test_colours_follow_the_relaxation(bpy):
     assert bpy.ops.droplet.relax() == {"FINISHED"}
     H = field(obj, "MEAN")
     assert obj.droplet.legend_high - obj.droplet.legend_low < 0.05 * spread_before
-    assert obj.droplet.legend_high == pytest.approx(H.max(), rel=1e-5)
+    assert obj.droplet.legend_high == pytest.approx(np.percentile(H, 98), rel=1e-5)
     np.testing.assert_allclose(H, 1.0, atol=1e-2)  # back to the unit hemisphere (20 x 20 grid)
 
 

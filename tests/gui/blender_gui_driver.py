@@ -1,0 +1,235 @@
+"""Runs inside a real Blender window (under Xvfb), driven by tests/gui/test_gui_window.py.
+
+A timer walks through the phases below; real key and wheel events come from xdotool (X's XTEST
+extension), so they travel the same path as a user's. Results go to $DROPLET_GUI_OUT as JSON;
+any exception is printed (a traceback in the log fails the test) and recorded.
+
+1. the add-on is enabled (installed the way Blender does, by the test), the sidebar shows the
+   "Droplet" tab (Ctrl+wheel over the sidebar until the Create panel draws);
+2. create and perturb a droplet through the operators; take the "before" copy;
+3. droplet.relax with INVOKE_DEFAULT in the 3D view; sample the mesh on a timer: it must change
+   over several ticks; Ctrl+Z during the run must be swallowed (the run goes on);
+4. screenshot of viewport and panel mid-run; Esc; the coordinates (and everything else) must be
+   bit-for-bit the "before" copy;
+5. undo for real: one step (an undo step is pushed), Ctrl+Z via ed.undo brings the state back,
+   and stepping again gives the same result (no stale cache).
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+import traceback
+
+import bpy
+import numpy as np
+
+OUT = os.environ["DROPLET_GUI_OUT"]
+SHOT = os.environ["DROPLET_GUI_SHOT"]
+results = {"phases": [], "errors": []}
+state = {"phase": "start", "t0": time.time(), "samples": [], "wheel": 0}
+
+
+def log(msg):
+    print(f"[gui-driver {time.time() - state['t0']:6.2f}s] {msg}", flush=True)
+
+
+def finish(ok=True):
+    results["ok"] = ok and not results["errors"]
+    with open(OUT, "w") as fh:
+        json.dump(results, fh, indent=1)
+    log(f"done ok={results['ok']}")
+    bpy.ops.wm.quit_blender()
+
+
+def window_area():
+    window = bpy.context.window_manager.windows[0]
+    area = max((a for a in window.screen.areas if a.type == "VIEW_3D"), key=lambda a: a.width * a.height)
+    region = next(r for r in area.regions if r.type == "WINDOW")
+    sidebar = next(r for r in area.regions if r.type == "UI")
+    return window, area, region, sidebar
+
+
+def override():
+    window, area, region, _ = window_area()
+    return bpy.context.temp_override(window=window, screen=window.screen, area=area, region=region)
+
+
+def xdo(*args):
+    subprocess.run(["xdotool", *args], check=True, timeout=10)
+
+
+def screen_xy(window, region, fx=0.5, fy=0.5):
+    """X screen coordinates of a point inside a region (Blender's origin is bottom-left)."""
+    x = window.x + region.x + int(region.width * fx)
+    y = window.height - (region.y + int(region.height * fy)) + window.y
+    return str(x), str(y)
+
+
+def mesh_co(obj):
+    co = np.empty(len(obj.data.vertices) * 3, dtype=np.float32)
+    obj.data.vertices.foreach_get("co", co)
+    return co
+
+
+def colors(obj):
+    attr = obj.data.attributes["curvature"]
+    c = np.empty(len(attr.data) * 4, dtype=np.float32)
+    attr.data.foreach_get("color", c)
+    return c
+
+
+def running():
+    mod = sys.modules.get("droplet.droplet_addon.running")
+    return mod.any_running() if mod else None
+
+
+PANEL_DRAWN = {"create": 0, "run": 0}
+
+
+def _mark(name):
+    def draw(self, context):
+        PANEL_DRAWN[name] += 1
+    return draw
+
+
+def tick():
+    try:
+        return step_machine()
+    except Exception:
+        traceback.print_exc()
+        results["errors"].append(traceback.format_exc())
+        finish(False)
+        return None
+
+
+def step_machine():
+    phase = state["phase"]
+    window, area, region, sidebar = window_area()
+    if phase == "start":
+        results["blender"] = bpy.app.version_string
+        results["addon_enabled"] = "droplet" in bpy.context.preferences.addons
+        results["operators"] = hasattr(bpy.types, "DROPLET_OT_relax")
+        if not (results["addon_enabled"] and results["operators"]):
+            results["errors"].append("the droplet add-on is not enabled in this profile")
+            finish(False)
+            return None
+        bpy.types.DROPLET_PT_create.append(_mark("create"))
+        bpy.types.DROPLET_PT_run.append(_mark("run"))
+        with override():
+            bpy.ops.object.select_all(action="SELECT")
+            bpy.ops.object.delete()
+            assert bpy.ops.droplet.create(grid=40) == {"FINISHED"}
+            assert bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.25, width=0.35) == {"FINISHED"}
+        area.spaces.active.show_region_ui = True
+        with override():
+            bpy.ops.view3d.view_selected()  # frame the droplet for the screenshot
+        results["shading_color_type"] = area.spaces.active.shading.color_type
+        area.tag_redraw()
+        state["phase"] = "find_tab"
+        results["phases"].append("created")
+        return 0.5
+    if phase == "find_tab":
+        if PANEL_DRAWN["create"] and PANEL_DRAWN["run"]:
+            results["phases"].append(f"panel shown after {state['wheel']} tab switches")
+            state["phase"] = "invoke"
+            return 0.3
+        if state["wheel"] > 12:
+            results["errors"].append("the Droplet tab never showed its panels")
+            finish(False)
+            return None
+        x, y = screen_xy(window, sidebar, 0.5, 0.7)
+        xdo("mousemove", x, y)
+        xdo("keydown", "ctrl", "click", "5", "keyup", "ctrl")  # Ctrl+wheel over the sidebar: next tab
+        state["wheel"] += 1
+        area.tag_redraw()
+        return 0.4
+    if phase == "invoke":
+        obj = bpy.data.objects["Droplet"]
+        state["before"] = {"co": mesh_co(obj), "colors": colors(obj), "state": obj.droplet.state,
+                           "token": obj.droplet.token, "steps": obj.droplet.steps,
+                           "cage": mesh_co(obj.droplet.partner), "energy": obj.droplet.energy}
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)  # the pointer rests in the 3D view, where the keys will go
+        with override():
+            result = bpy.ops.droplet.relax("INVOKE_DEFAULT", tolerance=1e-14, max_steps=100000, budget_ms=4.0)
+        results["invoke_result"] = sorted(result)
+        results["running_after_invoke"] = running()
+        state["last"] = state["before"]["co"]
+        state["phase"] = "watch"
+        state["changes"] = 0
+        return 0.05
+    if phase == "watch":
+        obj = bpy.data.objects["Droplet"]
+        co = mesh_co(obj)
+        if not np.array_equal(co, state["last"]):
+            state["changes"] += 1
+            state["samples"].append(float(np.abs(co - state["before"]["co"]).max()))
+        state["last"] = co
+        if not running():
+            results["errors"].append(f"the modal run ended on its own after {state['changes']} changes")
+            finish(False)
+            return None
+        if state["changes"] >= 4 and "ctrl_z" not in state:
+            state["ctrl_z"] = obj.droplet.token
+            xdo("key", "ctrl+z")  # must be swallowed by the running operator
+            results["phases"].append(f"mesh changed on {state['changes']} ticks; sent Ctrl+Z")
+            state["changes_at_ctrl_z"] = state["changes"]
+            return 0.3
+        if "ctrl_z" in state and state["changes"] >= state["changes_at_ctrl_z"] + 3 and "shot" not in state:
+            results["ctrl_z_swallowed"] = bool(running()) and obj.droplet.token == state["ctrl_z"]
+            results["changes_after_ctrl_z"] = state["changes"] - state["changes_at_ctrl_z"]
+            results["status_text_seen"] = obj.droplet.message
+            with override():
+                bpy.ops.screen.screenshot(filepath=SHOT)
+            state["shot"] = True
+            results["screenshot"] = SHOT
+            results["ticks_seen_before_esc"] = state["changes"]
+            results["max_displacement_during_run"] = max(state["samples"])
+            x, y = screen_xy(window, region)
+            xdo("mousemove", x, y)
+            xdo("key", "Escape")
+            state["phase"] = "after_esc"
+            state["esc_at"] = time.time()
+            return 0.3
+        return 0.05
+    if phase == "after_esc":
+        if running() and time.time() - state["esc_at"] < 5:
+            return 0.2
+        obj = bpy.data.objects["Droplet"]
+        b = state["before"]
+        results["running_after_esc"] = running()
+        results["restored"] = {
+            "co": bool(np.array_equal(mesh_co(obj), b["co"])),
+            "colors": bool(np.array_equal(colors(obj), b["colors"])),
+            "state": obj.droplet.state == b["state"],
+            "token": obj.droplet.token == b["token"],
+            "steps": obj.droplet.steps == b["steps"],
+            "cage": bool(np.array_equal(mesh_co(obj.droplet.partner), b["cage"])),
+            "energy": obj.droplet.energy == b["energy"],
+        }
+        results["max_abs_diff_after_esc"] = float(np.abs(mesh_co(obj) - b["co"]).max())
+        results["phases"].append("escaped")
+        state["phase"] = "undo"
+        return 0.2
+    if phase == "undo":
+        obj = bpy.data.objects["Droplet"]
+        before = obj.droplet.state
+        with override():
+            bpy.ops.ed.undo_push(message="before step")
+            assert bpy.ops.droplet.step() == {"FINISHED"}
+        stepped = bpy.data.objects["Droplet"].droplet.state
+        with override():
+            bpy.ops.ed.undo()
+        obj = bpy.data.objects["Droplet"]
+        results["undo_restores_state"] = obj.droplet.state == before and stepped != before
+        with override():
+            assert bpy.ops.droplet.step() == {"FINISHED"}
+        results["step_after_undo_matches"] = bpy.data.objects["Droplet"].droplet.state == stepped
+        results["phases"].append("undo checked")
+        finish(True)
+        return None
+    raise RuntimeError(f"unknown phase {phase}")
+
+
+bpy.app.timers.register(tick, first_interval=2.0)

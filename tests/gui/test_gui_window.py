@@ -1,0 +1,128 @@
+"""A real Blender window: Debian's Blender (3.4 here; 4.2+ would take the extension zip) under
+Xvfb, the legacy add-on zip installed the way Blender does it, the modal relax driven by real key
+events (xdotool). See blender_gui_driver.py for the phases. Artefacts (screenshot, log, results)
+go to the pytest temporary directory and, if DROPLET_GUI_ARTEFACTS is set, are copied there."""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.gui
+
+ROOT = Path(__file__).resolve().parents[2]
+DRIVER = Path(__file__).with_name("blender_gui_driver.py")
+VERSION = tomllib.loads((ROOT / "blender_manifest.toml").read_text())["version"]
+NEEDED = ("blender", "xvfb-run", "xdotool")
+
+
+def blender_version() -> tuple[int, int]:
+    out = subprocess.run(["blender", "--version"], capture_output=True, text=True, timeout=120).stdout
+    major, minor = re.search(r"Blender (\d+)\.(\d+)", out).groups()
+    return int(major), int(minor)
+
+
+INSTALL = """
+import bpy, sys, addon_utils
+zip_path = sys.argv[sys.argv.index("--") + 1]
+if bpy.app.version >= (4, 2, 0):
+    bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
+    module = "bl_ext.user_default.droplet"
+else:
+    bpy.ops.preferences.addon_install(filepath=zip_path, overwrite=True)
+    module = "droplet"
+    bpy.ops.preferences.addon_enable(module=module)
+prefs = bpy.context.preferences
+assert module in prefs.addons, f"{module} not enabled"
+prefs.view.show_splash = False
+bpy.ops.wm.save_userpref()
+print("INSTALLED", module)
+"""
+
+
+@pytest.fixture(scope="module")
+def gui_run(tmp_path_factory):
+    missing = [tool for tool in NEEDED if shutil.which(tool) is None]
+    if missing:
+        raise RuntimeError(f"{', '.join(missing)} missing: `make test` installs them with apt-get "
+                           "(blender xvfb xdotool python3-scipy)")
+    work = tmp_path_factory.mktemp("gui")
+    env = dict(os.environ, BLENDER_USER_RESOURCES=str(work / "profile"), DROPLET_GUI_OUT=str(work / "results.json"),
+               DROPLET_GUI_SHOT=str(work / "viewport_and_panel.png"))
+    for key in ("BLENDER_USER_CONFIG", "BLENDER_USER_SCRIPTS", "PYTHONPATH", "VIRTUAL_ENV"):
+        env.pop(key, None)
+    major_minor = blender_version()
+    zip_path = ROOT / "dist" / (f"droplet-{VERSION}-linux_x64.zip" if major_minor >= (4, 2)
+                                else f"droplet-legacy-{VERSION}.zip")
+    if not zip_path.exists():
+        raise RuntimeError(f"{zip_path} missing: run `make extension`")
+    install = subprocess.run(["blender", "-b", "--factory-startup", "--python-expr", INSTALL, "--", str(zip_path)],
+                             env=env, capture_output=True, text=True, timeout=300)
+    assert "INSTALLED" in install.stdout, install.stdout + install.stderr
+    log_path = work / "blender.log"
+    with log_path.open("w") as log:
+        proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", "blender", "--python", str(DRIVER)],
+                              env=env, stdout=log, stderr=subprocess.STDOUT, timeout=600)
+    text = log_path.read_text(errors="replace")
+    results = json.loads((work / "results.json").read_text()) if (work / "results.json").exists() else {}
+    target = os.environ.get("DROPLET_GUI_ARTEFACTS")
+    if target:
+        Path(target).mkdir(parents=True, exist_ok=True)
+        for name in ("viewport_and_panel.png", "blender.log", "results.json"):
+            if (work / name).exists():
+                shutil.copy(work / name, Path(target) / name)
+    return {"returncode": proc.returncode, "log": text, "results": results, "work": work,
+            "install_log": install.stdout + install.stderr, "blender": major_minor, "zip": zip_path.name}
+
+
+def test_blender_log_has_no_python_traceback(gui_run):
+    for log in (gui_run["install_log"], gui_run["log"]):
+        assert "Traceback (most recent call last)" not in log, log[-4000:]
+    assert gui_run["results"], f"the driver wrote no results:\n{gui_run['log'][-4000:]}"
+    assert gui_run["results"]["errors"] == [], gui_run["results"]["errors"]
+    assert gui_run["results"]["ok"]
+
+
+def test_installed_the_way_blender_does_and_the_panel_draws(gui_run):
+    r = gui_run["results"]
+    assert r["addon_enabled"] and r["operators"]
+    assert any(p.startswith("panel shown") for p in r["phases"])
+    assert r["shading_color_type"] == "VERTEX"  # the viewport shows the curvature attribute
+    assert gui_run["zip"].startswith("droplet-legacy-" if gui_run["blender"] < (4, 2) else "droplet-")
+
+
+def test_modal_relax_changes_the_mesh_over_several_ticks(gui_run):
+    r = gui_run["results"]
+    assert r["invoke_result"] == ["RUNNING_MODAL"] and r["running_after_invoke"]
+    assert r["ticks_seen_before_esc"] >= 7
+    assert r["max_displacement_during_run"] > 1e-3
+
+
+def test_ctrl_z_is_swallowed_while_running(gui_run):
+    r = gui_run["results"]
+    assert r["ctrl_z_swallowed"] and r["changes_after_ctrl_z"] >= 3
+
+
+def test_esc_restores_exactly(gui_run):
+    r = gui_run["results"]
+    assert r["running_after_esc"] is False
+    assert r["restored"] == {k: True for k in ("co", "colors", "state", "token", "steps", "cage", "energy")}
+    assert r["max_abs_diff_after_esc"] == 0.0
+
+
+def test_undo_after_a_step_and_no_stale_cache(gui_run):
+    r = gui_run["results"]
+    assert r["undo_restores_state"] and r["step_after_undo_matches"]
+
+
+def test_screenshot_of_viewport_and_panel_was_saved(gui_run):
+    shot = Path(gui_run["results"]["screenshot"])
+    assert shot.exists() and shot.stat().st_size > 10_000
+    assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
