@@ -293,8 +293,13 @@ def plot(path: str, evolver: list[dict], engine: list[dict]) -> str | None:
         for run in engine:
             pts = [(r["time_s"], max(r[key], 1e-12)) for r in run["rows"]]
             ax.plot(*zip(*pts), "-", lw=1.2, label=f"engine {run['grid']}x{run['grid']}, p={run['degree']}")
+        for run in evolver + engine:  # where both errors have dropped below the target for good
+            if run["time_to_target"]:
+                ax.plot(run["time_to_target"]["time_s"], run["time_to_target"][key], "o", mfc="none",
+                        mec="red", ms=7)
         ax.axhline(TARGET, color="grey", ls=":", lw=1)
-        ax.set(xscale="log", yscale="log", xlabel="time (s)", title=f"relative error of the {title}")
+        ax.text(2.2e-3, TARGET * 1.4, f"target {TARGET:g}", fontsize=7, color="grey")
+        ax.set(xscale="log", yscale="log", xlabel="wall time (s)", title=f"relative error of the {title}")
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylim(1e-10, 1)
     axes[0].legend(fontsize=7, loc="lower left")
