@@ -115,6 +115,8 @@ CASES = [
     (lambda: surface().normal_grid([0.5], [NAN]), "v"),
     (lambda: surface().curvature(0.5, -1.0), "v"),
     (lambda: surface().curvature_grid([1.1], [0.5]), "u"),
+    (lambda: surface().geometry(0.5, [0.2, NAN]), "v"),
+    (lambda: surface().geometry_grid([[0.5]], [0.5]), "u and v"),
     # primitives
     (lambda: circle(-1.0), "radius"),
     (lambda: circle(NAN), "radius"),
@@ -219,8 +221,9 @@ def test_every_public_function_has_a_case():
     public |= {n for n, f in vars(engine.grids).items() if inspect.isfunction(f) and not n.startswith("_")
                and f.__module__ == "engine.grids"}
     public |= {"circle", "revolve", "sphere", "torus"}
-    public -= {"SurfaceCurvature", "IllConditionedWarning", "PARAMETERIZATIONS"}  # not callables taking input
+    public -= {"SurfaceCurvature", "SurfaceGeometry", "IllConditionedWarning", "PARAMETERIZATIONS"}  # not callables taking input
     methods = {"evaluate", "derivatives", "derivatives_grid", "evaluate_grid", "normal", "normal_grid",
-               "curvature", "curvature_grid", "from_points", "loft", "control_points"}
+               "curvature", "curvature_grid", "geometry", "geometry_grid", "from_points", "loft",
+               "control_points"}
     missing = [n for n in sorted(public | methods) if not re.search(r"\b" + n + r"\(", sources)]
     assert not missing, missing

@@ -77,6 +77,29 @@ def test_sphere_curvature_next_to_the_poles():
     np.testing.assert_allclose(s.normal(uu, vv), x / 2.0, rtol=0, atol=1e-12)
 
 
+@pytest.mark.parametrize("make", [lambda: sphere(1.5), lambda: torus(3.0, 1.0)], ids=["sphere", "torus"])
+def test_geometry_in_one_pass_matches_closed_forms(make):
+    """geometry()/geometry_grid(): points, normals and K, H from one evaluation, poles included."""
+    s = make()
+    g = s.geometry_grid(U_FINE, V_FINE)
+    x = s.evaluate_grid(U_FINE, V_FINE)
+    np.testing.assert_allclose(g.points, x, rtol=0, atol=1e-14)  # dense vs sparse kernels: 1 ulp
+    if s.collapsed_edges:  # the sphere: n = x / R, K = 1/R^2, H = 1/R
+        np.testing.assert_allclose(g.normals, x / 1.5, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(g.curvature.gaussian, 1 / 1.5 ** 2, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(g.curvature.mean, 1 / 1.5, rtol=0, atol=1e-9)
+    else:
+        rho = np.hypot(x[..., 0], x[..., 1])
+        np.testing.assert_allclose(g.curvature.mean, (2 * rho - 3.0) / (2 * rho), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(g.curvature.gaussian, (rho - 3.0) / rho, rtol=0, atol=1e-12)
+    uu, vv = np.meshgrid(U_FINE[::7], V_FINE[::5], indexing="ij")
+    scattered = s.geometry(uu, vv)
+    np.testing.assert_allclose(scattered.points, g.points[::7, ::5], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(scattered.normals, g.normals[::7, ::5], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(scattered.curvature.mean, g.curvature.mean[::7, ::5], rtol=0, atol=1e-11)
+    assert scattered.curvature.k1.shape == uu.shape
+
+
 # ---------------------------------------------------------------- torus
 @pytest.mark.parametrize("R, r", [(3.0, 1.0), (2.0, 1.5)])
 def test_torus_curvature_closed_forms(R, r):

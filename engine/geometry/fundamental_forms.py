@@ -32,6 +32,15 @@ class SurfaceCurvature:
             return cls(gaussian=gaussian, mean=mean, k1=mean + root, k2=mean - root)
 
 
+@dataclass(frozen=True)
+class SurfaceGeometry:
+    """Points (..., 3), unit normals (..., 3) and curvatures of a set of surface points, computed
+    from one evaluation of the derivatives (what a solver needs at its nodes every iteration)."""
+    points: np.ndarray
+    normals: np.ndarray
+    curvature: SurfaceCurvature
+
+
 def _array(values, name: str) -> np.ndarray:
     try:
         return np.asarray(values, dtype=float)
@@ -91,13 +100,18 @@ def curvature_from_forms(su, sv, suu, suv, svv, normal) -> SurfaceCurvature:
         if getattr(value, "ndim", 0) < 1 or value.shape[0] != 3:
             raise ValueError(f"{name} must be an array of shape (3, ...) (coordinates first), got "
                              f"{getattr(value, 'shape', type(value).__name__)}")
+    return SurfaceCurvature.from_mean_gaussian(*mean_gaussian_from_forms(su, sv, suu, suv, svv, normal))
+
+
+def mean_gaussian_from_forms(su, sv, suu, suv, svv, normal) -> tuple[np.ndarray, np.ndarray]:
+    """H and K only (the kernel of :func:`curvature_from_forms`, inputs not checked)."""
     E, F, G = _dot(su, su), _dot(su, sv), _dot(sv, sv)
     L, M, N = _dot(suu, normal), _dot(suv, normal), _dot(svv, normal)
     det = E * G - F * F
     with np.errstate(divide="ignore", invalid="ignore"):
         gaussian = (L * N - M * M) / det
         mean = -(E * N - 2.0 * F * M + G * L) / (2.0 * det)
-    return SurfaceCurvature.from_mean_gaussian(mean, gaussian)
+    return mean, gaussian
 
 
 def tangent_frame(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

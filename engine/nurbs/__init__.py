@@ -8,7 +8,7 @@ from .basis import basis_functions, basis_matrices, find_span
 from .curve import NurbsCurve
 from .knots import averaged, clamped_uniform, periodic
 from .surface import NurbsSurface
-from ..geometry.fundamental_forms import SurfaceCurvature
+from ..geometry.fundamental_forms import SurfaceCurvature, SurfaceGeometry
 
 __all__ = ["find_span", "basis_functions", "basis_matrices", "NurbsCurve", "NurbsSurface",
-           "SurfaceCurvature", "clamped_uniform", "averaged", "periodic"]
+           "SurfaceCurvature", "SurfaceGeometry", "clamped_uniform", "averaged", "periodic"]

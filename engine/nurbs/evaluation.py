@@ -7,10 +7,12 @@ FIRST axis, shape (3,) + points: each coordinate is then a plain (Nu, Nv) array,
 differential geometry downstream (cross and dot products written out per coordinate) free of
 strided last-axis arithmetic.
 
-- Tensor grids: S_kl = B_u^(k) (P B_v^(l)T) with CSR basis matrices (p + 1 non-zeros per row):
-  two sparse-times-dense products per (k, l), the dense work being only the output itself. When
-  a basis is dense anyway (degree + 1 above a quarter of the control points: the report's degree
-  99) dense matrices and BLAS are used instead.
+- Tensor grids: S_kl = B_u^(k) (P B_v^(l)T). The basis matrices of all derivative orders are
+  stacked into one CSR matrix per direction (p + 1 non-zeros per row; dense when degree + 1
+  exceeds a quarter of the control points, as at the report's degree 99), so a whole table takes
+  one sparse-times-dense product along v and one along u per order l: few, large products. At
+  these sizes the cost is not the arithmetic but Python overhead and the page faults of fresh
+  output arrays (each new megabyte costs ~0.25 ms), which is what the stacking keeps down.
 - Scattered points: gather each point's (p + 1) x (q + 1) local control points and contract.
 Neither loops over points in Python.
 """
@@ -19,8 +21,10 @@ from __future__ import annotations
 from math import comb
 
 import numpy as np
+import scipy.sparse as sp
 
-from .basis import _ders_basis, _find_span, basis_matrices
+from .basis import _ders_basis, _find_span
+
 
 def closure(pairs) -> list:
     """Every (i, j) <= some requested (k, l), in lexicographic order (what the quotient rule needs)."""
@@ -33,28 +37,61 @@ def v_major(net: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(net.transpose(1, 0, 2)).reshape(nv, nu * c)
 
 
-def grid_bases(degree: int, knots: np.ndarray, t: np.ndarray, order: int) -> list:
-    """Basis matrices B^(0..order) at ``t``: CSR, or dense when degree + 1 exceeds a quarter of the
-    control points (a dense basis gains nothing from sparse storage)."""
-    n_ctrl = knots.size - degree - 1
-    return list(basis_matrices(degree, knots, t, order, sparse=4 * (degree + 1) < n_ctrl))
+class Basis:
+    """Basis functions of orders 0..order at ``count`` parameters, stacked: row k * count + i holds
+    d^k N_j / dt^k (t_i). ``matrix`` is CSR, or a dense array for a dense basis."""
+
+    def __init__(self, degree: int, knots: np.ndarray, t: np.ndarray, order: int):
+        n = knots.size - degree - 1
+        t = np.clip(t, knots[degree], knots[n])
+        span = _find_span(degree, knots, n, t)
+        values = np.ascontiguousarray(_ders_basis(degree, knots, span, t, order).transpose(1, 0, 2))  # (K, N, p+1)
+        cols = span[:, None] - degree + np.arange(degree + 1)
+        self.count, self.order = t.size, order
+        K, N, width = values.shape
+        if 4 * (degree + 1) < n:
+            self.matrix = sp.csr_matrix((values.ravel(), np.tile(cols.ravel(), K), np.arange(0, values.size + 1, width)),
+                                        shape=(K * N, n))
+        else:
+            dense = np.zeros((K, N, n))
+            dense[:, np.arange(N)[:, None], cols] = values
+            self.matrix = dense.reshape(K * N, n)
+
+    def orders(self, k: int):
+        """The stacked rows of orders 0..k."""
+        return self.matrix[:(k + 1) * self.count]
 
 
-def grid_homogeneous(net_v: np.ndarray, shape: tuple, Bu: list, Bv: list, pairs) -> dict:
-    """Derivatives of the net's coordinates on a tensor grid: {(k, l): (c, Nu, Nv)}.
+def v_stage(net_v: np.ndarray, shape: tuple, bv: Basis, L: int) -> np.ndarray:
+    """The net contracted along v for orders 0..L-1: rows[l] = (B_v^(l) P) arranged (nu, c * Nv).
 
-    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c); ``Bu``, ``Bv`` the basis
-    matrices of the grid's u and v (:func:`grid_bases`), of orders up to those in ``pairs``.
+    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c). One product for all orders.
     """
     nu, _, c = shape
-    Nu, Nv = Bu[0].shape[0], Bv[0].shape[0]
+    rows = bv.orders(L - 1) @ net_v  # (L * Nv, nu * c)
+    return np.ascontiguousarray(rows.reshape(L, bv.count, nu, c).transpose(0, 2, 3, 1)).reshape(L, nu, -1)
+
+
+def u_stage(rows: np.ndarray, shape: tuple, bu: Basis, pairs) -> dict:
+    """{(k, l): (c, Nu, Nv)} views: B_u^(k) rows[l], one product per order l for all k at once."""
+    c = shape[2]
+    Nu, Nv = bu.count, rows.shape[2] // c
     out = {}
-    for l in sorted({l for _, l in pairs}):
-        rows = Bv[l] @ net_v  # (Nv, nu * c): the net contracted along v
-        rows = np.ascontiguousarray(rows.reshape(Nv, nu, c).transpose(1, 2, 0)).reshape(nu, c * Nv)
-        for k in sorted({k for k, ll in pairs if ll == l}):
-            out[k, l] = np.moveaxis((Bu[k] @ rows).reshape(Nu, c, Nv), 1, 0)
+    for l in range(rows.shape[0]):
+        ks = [k for k, ll in pairs if ll == l]
+        if ks:
+            table = (bu.orders(max(ks)) @ rows[l]).reshape(-1, Nu, c, Nv)
+            for k in ks:
+                out[k, l] = np.moveaxis(table[k], 1, 0)
     return out
+
+
+def grid_homogeneous(net_v: np.ndarray, shape: tuple, bu: Basis, bv: Basis, pairs) -> dict:
+    """Derivatives of the net's coordinates on a tensor grid: {(k, l): (c, Nu, Nv)} (views).
+
+    ``bu``, ``bv`` are the bases at the grid's u and v, of orders up to those in ``pairs``.
+    """
+    return u_stage(v_stage(net_v, shape, bv, max(l for _, l in pairs) + 1), shape, bu, pairs)
 
 
 def scattered_table(net: np.ndarray, degree_u: int, knots_u: np.ndarray, degree_v: int, knots_v: np.ndarray,

@@ -1,9 +1,11 @@
 """NURBS surfaces: evaluation, derivatives, normals, curvature, area and volume.
 
 Two evaluation paths (engine.nurbs.evaluation) share one result layout:
-- tensor grids (u of shape (Nu, 1) against v of shape (1, Nv), or ``*_grid`` methods): CSR basis
-  matrices and two sparse-times-dense products per derivative, B_u^(k) (P B_v^(l)T), the way
-  splipy and scipy evaluate tensor products;
+- tensor grids (u of shape (Nu, 1) against v of shape (1, Nv), or ``*_grid`` methods): stacked
+  CSR basis matrices and sparse-times-dense products, B_u^(k) (P B_v^(l)T), the way splipy and
+  scipy evaluate tensor products; normals and curvature go through the grid in blocks of rows
+  (bounded temporaries), and :meth:`NurbsSurface.geometry` gives points, normals and curvature
+  from one evaluation;
 - scattered points: gather the (p+1) x (q+1) local control points of each point and contract.
 Neither loops over points in Python.
 
@@ -18,7 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.fundamental_forms import SurfaceCurvature, curvature_from_forms, curvature_from_normal_sections
+from ..geometry.fundamental_forms import (SurfaceCurvature, SurfaceGeometry, curvature_from_normal_sections,
+                                          mean_gaussian_from_forms)
 from . import evaluation as ev
 from .quadrature import integrate_converged, span_rule
 from .rational import homogeneous, surface_quotient
@@ -27,6 +30,7 @@ from .validation import check_degree, check_knots, check_order, check_weights, f
 _EDGES = ("u0", "u1", "v0", "v1")
 _SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
 _BLOCK_POINTS = 2 ** 18  # quadrature nodes evaluated at once
+_GRID_BLOCK = 8192  # points per row block of a tensor-grid geometry evaluation
 _CENTRE_WINDOW = 0.01  # fraction of the domain next to a collapsed edge evaluated relative to its point
 _FIRST = frozenset({(0, 0), (1, 0), (0, 1)})
 _SECOND = frozenset({(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)})
@@ -149,34 +153,51 @@ class NurbsSurface:
         at = lo if edge.endswith("0") else hi
         return np.abs(t - at) <= _CENTRE_WINDOW * (hi - lo)
 
-    def _grid_raw(self, edge, Bu: list, Bv: list, pairs) -> dict:
-        net, net_v = self._net(edge)
-        A = ev.grid_homogeneous(net_v, net.shape, Bu, Bv, pairs)
+    def _finish(self, edge, A: dict) -> dict:
+        """Homogeneous -> Cartesian components, back from the frame of a collapsed ``edge``."""
         D = ev.quotient(A) if self.rational else A
         if edge is not None:
             D[0, 0] = D[0, 0] + self._edge_point(edge)[:, None, None]
         return D
 
-    def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs) -> dict:
-        """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
-        evaluated relative to its point."""
-        pairs = ev.closure(pairs)
-        Bu = ev.grid_bases(self.degree_u, self.knots_u, u, max(k for k, _ in pairs))
-        Bv = ev.grid_bases(self.degree_v, self.knots_v, v, max(l for _, l in pairs))
-        D = self._grid_raw(None, Bu, Bv, pairs)
-        for edge in sorted(self.collapsed_edges):
-            along_u = edge[0] == "u"
-            near = self._near(edge, u if along_u else v)
-            if not near.any():
-                continue
-            if along_u:
-                part = self._grid_raw(edge, [B[near] for B in Bu], Bv, pairs)
+    def _v_side(self, v: np.ndarray, pairs) -> dict:
+        """The v half of a tensor-grid evaluation, shared by all row blocks: for the net and for each
+        collapsed edge's centred net, (columns it covers or None for all, contracted rows)."""
+        L = max(l for _, l in pairs) + 1
+        bv = ev.Basis(self.degree_v, self.knots_v, v, L - 1)
+        side = {}
+        for edge in [None] + sorted(self.collapsed_edges):
+            net, net_v = self._net(edge)
+            if edge is None or edge[0] == "u":
+                side[edge] = (None, ev.v_stage(net_v, net.shape, bv, L))
             else:
-                part = self._grid_raw(edge, Bu, [B[near] for B in Bv], pairs)
-            for kl, value in part.items():
-                if along_u:
-                    D[kl][:, near] = value
-                else:
+                near = self._near(edge, v)
+                if near.any():
+                    side[edge] = (near, ev.v_stage(net_v, net.shape,
+                                                   ev.Basis(self.degree_v, self.knots_v, v[near], L - 1), L))
+        return side
+
+    def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs, side: dict | None = None) -> dict:
+        """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
+        evaluated relative to its point. ``side`` is :meth:`_v_side` of (v, pairs), if already known."""
+        pairs = ev.closure(pairs)
+        side = self._v_side(v, pairs) if side is None else side
+        ku = max(k for k, _ in pairs)
+        shape = self._net(None)[0].shape
+        bu = ev.Basis(self.degree_u, self.knots_u, u, ku)
+        D = self._finish(None, ev.u_stage(side[None][1], shape, bu, pairs))
+        for edge in sorted(self.collapsed_edges):
+            if edge[0] == "u":
+                near = self._near(edge, u)
+                if near.any():
+                    part = self._finish(edge, ev.u_stage(side[edge][1], shape,
+                                                         ev.Basis(self.degree_u, self.knots_u, u[near], ku), pairs))
+                    for kl, value in part.items():
+                        D[kl][:, near] = value
+            elif edge in side:
+                near, rows = side[edge]
+                part = self._finish(edge, ev.u_stage(rows, shape, bu, pairs))
+                for kl, value in part.items():
                     D[kl][:, :, near] = value
         return D
 
@@ -203,18 +224,48 @@ class NurbsSurface:
         pairs = [(k, l) for k in range(order + 1) for l in range(order + 1)]
         return ev.table_from(self._grid_components(u, v, pairs), (u.size, v.size), order)
 
-    def _sample(self, u, v, pairs) -> tuple[dict, np.ndarray, np.ndarray, tuple]:
-        """Derivatives {(k, l): (3,) + shape} for any (u, v) input; tensor-grid inputs take the fast path.
+    def _blocks(self, u: np.ndarray, v: np.ndarray, pairs):
+        """Derivatives {(k, l): (3,) + block shape} of parameters from :meth:`_params`, block by block.
 
-        Returns the components, u and v broadcastable to the query shape, and that shape.
+        Yields (index into the query shape, components, u and v of the block). A tensor grid is cut
+        into blocks of rows of about 8192 points sharing the v half of the work, which keeps every
+        temporary small: fresh multi-megabyte arrays cost more in page faults than the arithmetic.
         """
-        u, v = self._params(u, v)
         if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
-            return self._grid_components(u[:, 0], v[0], pairs), u, v, (u.shape[0], v.shape[1])
-        ub, vb = _broadcast(u, v)
-        order = max(k + l for k, l in pairs)
-        table = self._scattered(ub.ravel(), vb.ravel(), order)
-        return ev.components(table, ub.shape), u, v, ub.shape
+            pairs = ev.closure(pairs)
+            side = self._v_side(v[0], pairs)
+            step = max(1, _GRID_BLOCK // v.shape[1])
+            for i in range(0, u.shape[0], step):
+                rows = slice(i, i + step)
+                yield rows, self._grid_components(u[rows, 0], v[0], pairs, side), u[rows], v
+        else:
+            ub, vb = _broadcast(u, v)
+            table = self._scattered(ub.ravel(), vb.ravel(), max(k + l for k, l in pairs))
+            yield Ellipsis, ev.components(table, ub.shape), u, v
+
+    def _compute(self, u, v, points: bool = False, normals: bool = False, curvature: bool = False) -> dict:
+        """Points (..., 3), unit normals (..., 3) and/or mean, gaussian (...) at any (u, v) input."""
+        u, v = self._params(u, v)
+        shape = _broadcast(u, v)[0].shape
+        pairs = ({(0, 0)} if points else set()) | (self._pairs(_FIRST) if normals or curvature else set()) \
+            | (set(_SECOND) if curvature else set())
+        out = {}
+        if points:
+            out["points"] = np.empty(shape + (3,))
+        if normals:
+            out["normals"] = np.empty(shape + (3,))
+        if curvature:
+            out["mean"], out["gaussian"] = np.empty(shape), np.empty(shape)
+        for index, D, ub, vb in self._blocks(u, v, pairs):
+            if points:
+                out["points"][index] = np.moveaxis(D[0, 0], 0, -1)
+            if normals or curvature:
+                n = self._normals(ub, vb, D)
+                if normals:
+                    out["normals"][index] = np.moveaxis(n, 0, -1)
+                if curvature:
+                    out["mean"][index], out["gaussian"][index] = self._mean_gaussian(ub, vb, D, n)
+        return out
 
     # ------------------------------------------------------------------ derivatives
     def derivatives(self, u, v, order: int = 1) -> np.ndarray:
@@ -246,8 +297,7 @@ class NurbsSurface:
 
     def evaluate(self, u, v) -> np.ndarray:
         """Surface points, shape (..., 3)."""
-        D, _, _, shape = self._sample(u, v, [(0, 0)])
-        return np.ascontiguousarray(np.moveaxis(D[0, 0], 0, -1))
+        return self._compute(u, v, points=True)["points"]
 
     __call__ = evaluate
 
@@ -285,8 +335,7 @@ class NurbsSurface:
 
     def normal(self, u, v) -> np.ndarray:
         """Unit normals Su x Sv / |Su x Sv|, shape (..., 3); limit normals on collapsed edges."""
-        D, u, v, _ = self._sample(u, v, self._pairs(_FIRST))
-        return np.ascontiguousarray(np.moveaxis(self._normals(u, v, D), 0, -1))
+        return self._compute(u, v, normals=True)["normals"]
 
     def normal_grid(self, u, v) -> np.ndarray:
         u, v = self._grid_params(u, v)
@@ -299,25 +348,37 @@ class NurbsSurface:
         limit, fitted from the normal curvatures of the iso-curves through the point
         (:func:`~engine.geometry.fundamental_forms.curvature_from_normal_sections`).
         """
-        D, u, v, shape = self._sample(u, v, _SECOND)
-        n = self._normals(u, v, D)
-        curv = curvature_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n)
-        masks = self._edge_masks(u, v)
-        if not any(m.any() for m in masks.values()):
-            return curv
-        fields = {k: np.array(getattr(curv, k), copy=True) for k in ("mean", "gaussian")}
-        for edge, mask in masks.items():
-            if not mask.any():
-                continue
-            limit = self._edge_curvature(edge, np.moveaxis(n, 0, -1)[mask])
-            fields["mean"][mask] = limit.mean
-            fields["gaussian"][mask] = limit.gaussian
-        return SurfaceCurvature.from_mean_gaussian(fields["mean"].reshape(shape),
-                                                   fields["gaussian"].reshape(shape))
+        out = self._compute(u, v, curvature=True)
+        return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
+
+    def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray) -> tuple:
+        """H and K of one block from its derivatives and normals, edge limits on collapsed edges."""
+        mean, gaussian = mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n)
+        for edge, mask in self._edge_masks(u, v).items():
+            if mask.any():
+                limit = self._edge_curvature(edge, np.moveaxis(n, 0, -1)[mask])
+                mean[mask] = limit.mean
+                gaussian[mask] = limit.gaussian
+        return mean, gaussian
 
     def curvature_grid(self, u, v) -> SurfaceCurvature:
         u, v = self._grid_params(u, v)
         return self.curvature(u[:, None], v[None, :])
+
+    def geometry(self, u, v) -> SurfaceGeometry:
+        """Points, unit normals and curvatures from ONE evaluation of the derivatives.
+
+        The same values as :meth:`evaluate`, :meth:`normal` and :meth:`curvature` (limits on
+        collapsed edges included) at the cost of the last one alone; same inputs.
+        """
+        out = self._compute(u, v, points=True, normals=True, curvature=True)
+        return SurfaceGeometry(points=out["points"], normals=out["normals"],
+                               curvature=SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"]))
+
+    def geometry_grid(self, u, v) -> SurfaceGeometry:
+        """:meth:`geometry` on the tensor grid u x v: arrays of shape (len(u), len(v)[, 3])."""
+        u, v = self._grid_params(u, v)
+        return self.geometry(u[:, None], v[None, :])
 
     def _edge_curvature(self, edge: str, normals: np.ndarray) -> SurfaceCurvature:
         """Curvature at the point an edge collapses to, from the iso-curves leaving it."""
