@@ -248,6 +248,18 @@ def test_hemisphere_apex_normal(hemisphere):
     np.testing.assert_allclose(n, x / np.linalg.norm(x, axis=-1, keepdims=True), rtol=0, atol=1e-4)
 
 
+def test_apex_stays_collapsed_at_high_degree():
+    """Degree 21 on 100 x 100 (condition 3e7, below the warning): the apex control row must be the
+    apex exactly, so the apex normal is the limit (0, 0, 1), not rounding noise."""
+    pts = grids.hemisphere_polar_grid(100, 100)
+    s = interpolate_surface(pts, 21, 21, periodic_v=True)
+    assert "u0" in s.collapsed_edges
+    np.testing.assert_array_equal(s.control_points[0], np.broadcast_to(pts[0, 0], s.control_points[0].shape))
+    v = np.linspace(0, 1, 9)
+    np.testing.assert_allclose(s.normal(np.zeros_like(v), v), np.broadcast_to([0.0, 0.0, 1.0], (9, 3)), atol=1e-6)
+    assert np.abs(s.curvature(np.array([0.0, 1e-4, 1e-2]), 0.3).mean - 1).max() < 1e-4
+
+
 # ---------------------------------------------------------------- periodic directions: no seam
 def seam_jumps(d_start, d_end):
     """Relative jumps of the derivatives (order on axis -2) between the two sides of a seam."""

@@ -131,7 +131,8 @@ class Lofter:
         if points.shape[:2] != self.shape:
             raise ValueError(f"points must be a grid of shape {self.shape} + (coordinates,), got {points.shape}")
         rows = self.collocation_u.solve(points)
-        return np.swapaxes(self.collocation_v.solve(np.swapaxes(rows, 0, 1)), 0, 1)
+        control = np.swapaxes(self.collocation_v.solve(np.swapaxes(rows, 0, 1)), 0, 1)
+        return _pin_collapsed_ends(points, control, self.periodic_u, self.periodic_v)
 
     def loft(self, points, weights=None) -> NurbsSurface:
         """The interpolating NurbsSurface of a grid ``points`` (m, n, 3), rational if ``weights`` (m, n)."""
@@ -149,6 +150,26 @@ class Lofter:
         control, w = _split_weights(control, rational)
         return NurbsSurface(control, self.knots_u, self.knots_v, self.degree_u, self.degree_v, w,
                             periodic_u=self.periodic_u, periodic_v=self.periodic_v)
+
+
+def _pin_collapsed_ends(data: np.ndarray, control: np.ndarray, periodic_u: bool, periodic_v: bool) -> np.ndarray:
+    """Control rows of collapsed end rows (an apex: one point repeated) set to that point exactly.
+
+    In exact arithmetic they are that point already: the first (last) row of a clamped collocation
+    matrix is e_0 (e_n), and interpolating a constant row gives the constant (partition of unity).
+    The solves leave ~cond * 1e-16 of noise instead, enough above degree ~15 to make the edge look
+    uncollapsed and its normals and curvature rounding noise (found at degree 21, cond 3e7).
+    """
+    for axis, periodic in ((0, periodic_u), (1, periodic_v)):
+        if periodic:
+            continue
+        for end in (0, -1):
+            row = np.take(data, end, axis=axis)
+            if np.all(row == row[0]):
+                index = [slice(None), slice(None)]
+                index[axis] = end
+                control[tuple(index)] = row[0]
+    return control
 
 
 def _check_params(params, name: str, periodic: bool) -> np.ndarray:
