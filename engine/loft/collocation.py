@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..nurbs.basis import _ders_basis, basis_matrices, find_span
+from ..nurbs.basis import _ders_basis, _find_span, basis_matrices
 
 CONDITION_WARNING = 1e10
 _EXACT_CONDITION_MAX = 400  # up to this size the 1-norm condition number is computed exactly
@@ -32,8 +32,9 @@ class Collocation:
     ``knots`` and ``params`` define the basis and the interpolation sites; ``periodic`` folds the
     wrapped control points so the unknowns are the n distinct ones (sites outside the periodic
     domain, e.g. the first parameter when even degrees put the knots half-way between the
-    parameters, are taken modulo the period). ``condition`` is the 1-norm condition number
-    (exact up to 400 points, Higham's estimate beyond).
+    parameters, are taken modulo the period). ``condition`` is the 1-norm condition number:
+    exact for open bases (one solve, see :meth:`_condition`), exact up to 400 points for periodic
+    ones and Higham's estimate beyond.
     """
 
     def __init__(self, degree: int, knots: np.ndarray, params: np.ndarray, periodic: bool = False,
@@ -48,12 +49,15 @@ class Collocation:
         else:
             # A2.2's p + 1 non-zero functions of each row, straight into the sparse matrix
             sites = np.clip(params, knots[degree], knots[n])
-            span = find_span(degree, knots, sites)
+            span = _find_span(degree, knots, n, sites)
             values = _ders_basis(degree, knots, span, sites, 0)[:, 0]
             cols = span[:, None] - degree + np.arange(degree + 1)
             self.matrix = sp.csr_matrix((values.ravel(), cols.ravel(), np.arange(0, values.size + 1, degree + 1)),
                                         shape=(n, n)).tocsc()
-            self._lu = spla.splu(self.matrix, permc_spec="NATURAL")  # a band needs no fill-reducing order
+            # a band needs no fill-reducing order (and SuperLU's transposed solves are 3x slower, so
+            # A itself is factorised, not the A^T its CSR arrays would give for free)
+            self._lu = spla.splu(self.matrix, permc_spec="NATURAL")
+            self._norm = float(np.bincount(cols.ravel(), np.abs(values).ravel(), minlength=n).max())
         self._solve = self._lu.solve
         self.condition = self._condition()
         if self.condition > CONDITION_WARNING:
@@ -63,10 +67,21 @@ class Collocation:
                 f"dominated by rounding error; use degree 3 to 5", IllConditionedWarning, stacklevel=4)
 
     def _condition(self) -> float:
+        """||A||_1 ||A^-1||_1.
+
+        Open bases: the collocation matrix of B-splines at increasing sites is totally positive
+        (de Boor, "Total positivity of the spline collocation matrix", 1976), so its inverse has
+        the checkerboard sign pattern (-1)^(i+j) and ||A^-1||_1 = max_j |(A^-T s)_j| with
+        s_i = (-1)^i: one transposed solve instead of n. Periodic bases are not totally positive:
+        the inverse is formed column by column (n <= 400) or estimated (onenormest).
+        """
         n = self.matrix.shape[0]
-        norm = float(abs(self.matrix).sum(axis=0).max())
+        norm = self._norm if not self.periodic else float(abs(self.matrix).sum(axis=0).max())
         with np.errstate(all="ignore"):
-            if n <= _EXACT_CONDITION_MAX:
+            if not self.periodic:
+                signs = np.where(np.arange(n) % 2 == 0, 1.0, -1.0)
+                value = norm * float(np.abs(self._solve(signs, trans="T")).max())
+            elif n <= _EXACT_CONDITION_MAX:
                 inverse = self._solve(np.eye(n))  # exact: n solves of a band are cheap
                 value = norm * float(np.abs(inverse).sum(axis=0).max())
             else:
@@ -77,5 +92,8 @@ class Collocation:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """Control values for data values ``rhs`` of shape (n, ...)."""
-        flat = rhs.reshape(rhs.shape[0], -1)
-        return np.asarray(self._solve(np.ascontiguousarray(flat))).reshape(rhs.shape)
+        return self.solve_matrix(rhs.reshape(rhs.shape[0], -1)).reshape(rhs.shape)
+
+    def solve_matrix(self, rhs: np.ndarray) -> np.ndarray:
+        """A^-1 rhs for a matrix rhs (n, k); the result is Fortran-ordered (SuperLU's layout)."""
+        return np.asarray(self._solve(rhs))

@@ -15,7 +15,7 @@ from ..nurbs.curve import NurbsCurve
 from ..nurbs.surface import NurbsSurface
 from ..nurbs.validation import check_choice, check_degree, check_weights, finite_array
 from .collocation import Collocation
-from .parameters import PARAMETERIZATIONS, row_parameters
+from .parameters import PARAMETERIZATIONS, _row_parameters, row_parameters
 
 
 def _knots(params: np.ndarray, degree: int, periodic: bool) -> np.ndarray:
@@ -111,8 +111,8 @@ class Lofter:
         check_choice(parameterization, "parameterization", PARAMETERIZATIONS)
         _check_degree_for(degree_u, pts.shape[0], "degree_u")
         _check_degree_for(degree_v, pts.shape[1], "degree_v")
-        tu = row_parameters(np.swapaxes(pts, 0, 1), parameterization, closed=periodic_u)
-        tv = row_parameters(pts, parameterization, closed=periodic_v)
+        tu = _row_parameters(np.swapaxes(pts, 0, 1), parameterization, closed=periodic_u)
+        tv = _row_parameters(pts, parameterization, closed=periodic_v)
         return cls(tu, tv, degree_u, degree_v, periodic_u, periodic_v)
 
     @property
@@ -130,8 +130,12 @@ class Lofter:
         points = finite_array(points, "points", ndim=3)
         if points.shape[:2] != self.shape:
             raise ValueError(f"points must be a grid of shape {self.shape} + (coordinates,), got {points.shape}")
-        rows = self.collocation_u.solve(points)
-        control = np.swapaxes(self.collocation_v.solve(np.swapaxes(rows, 0, 1)), 0, 1)
+        m, n, c = points.shape
+        # u pass on X (m, n c); its Fortran-ordered result, transposed, is the (n, c m) right-hand side of
+        # the v pass without a copy, and the v result transposed again is P laid out (c, m, n)
+        rows = self.collocation_u.solve_matrix(points.reshape(m, n * c))
+        cols = self.collocation_v.solve_matrix(rows.T.reshape(n, c * m))
+        control = np.moveaxis(cols.T.reshape(c, m, n), 0, -1)
         return _pin_collapsed_ends(points, control, self.periodic_u, self.periodic_v)
 
     def loft(self, points, weights=None) -> NurbsSurface:

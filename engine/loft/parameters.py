@@ -35,14 +35,21 @@ def row_parameters(points: np.ndarray, kind: str, closed: bool = False) -> np.nd
     if points.ndim < 2 or points.shape[-2] < 2:
         raise ValueError(f"points must have shape (..., n, d) with n >= 2 points per row, got {points.shape}")
     check_choice(kind, "kind", PARAMETERIZATIONS)
+    return _row_parameters(points, kind, closed)
+
+
+def _row_parameters(points: np.ndarray, kind: str, closed: bool) -> np.ndarray:
+    """:func:`row_parameters` of inputs already checked (finite float array, known kind)."""
     steps = _steps(points, kind, closed)
     steps = steps.reshape(-1, steps.shape[-1])
     total = steps.sum(axis=1)
     scale = max(total.max(), 1e-300)
     keep = total > 1e-13 * scale
-    if not keep.any():
-        raise ValueError("points: every row has zero length, so no parameters can be computed")
-    cum = np.cumsum(steps[keep], axis=1) / total[keep, None]
+    if not keep.all():
+        if not keep.any():
+            raise ValueError("points: every row has zero length, so no parameters can be computed")
+        steps, total = steps[keep], total[keep]
+    cum = np.cumsum(steps, axis=1) / total[:, None]
     t = np.concatenate([[0.0], cum.mean(axis=0)])
     if closed:
         t = t[:-1]

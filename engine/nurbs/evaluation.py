@@ -39,27 +39,41 @@ def v_major(net: np.ndarray) -> np.ndarray:
 
 class Basis:
     """Basis functions of orders 0..order at ``count`` parameters, stacked: row k * count + i holds
-    d^k N_j / dt^k (t_i). ``matrix`` is CSR, or a dense array for a dense basis."""
+    d^k N_j / dt^k (t_i). :meth:`orders` gives the rows of orders 0..k as a CSR matrix (dense for
+    a dense basis); :meth:`block` the same basis restricted to parameters start..stop, without
+    re-evaluating anything."""
 
     def __init__(self, degree: int, knots: np.ndarray, t: np.ndarray, order: int):
         n = knots.size - degree - 1
         t = np.clip(t, knots[degree], knots[n])
         span = _find_span(degree, knots, n, t)
-        values = np.ascontiguousarray(_ders_basis(degree, knots, span, t, order).transpose(1, 0, 2))  # (K, N, p+1)
-        cols = span[:, None] - degree + np.arange(degree + 1)
+        self.values = np.ascontiguousarray(_ders_basis(degree, knots, span, t, order).transpose(1, 0, 2))
+        self.cols = span[:, None] - degree + np.arange(degree + 1)  # (N, p + 1)
+        self.n, self.dense = n, not 4 * (degree + 1) < n
         self.count, self.order = t.size, order
-        K, N, width = values.shape
-        if 4 * (degree + 1) < n:
-            self.matrix = sp.csr_matrix((values.ravel(), np.tile(cols.ravel(), K), np.arange(0, values.size + 1, width)),
-                                        shape=(K * N, n))
-        else:
-            dense = np.zeros((K, N, n))
-            dense[:, np.arange(N)[:, None], cols] = values
-            self.matrix = dense.reshape(K * N, n)
+        self._orders: dict = {}
+
+    def block(self, start: int, stop: int) -> "Basis":
+        part = object.__new__(Basis)
+        part.values, part.cols = self.values[:, start:stop], self.cols[start:stop]
+        part.n, part.dense, part.order, part._orders = self.n, self.dense, self.order, {}
+        part.count = part.cols.shape[0]
+        return part
 
     def orders(self, k: int):
-        """The stacked rows of orders 0..k."""
-        return self.matrix[:(k + 1) * self.count]
+        """The stacked rows of orders 0..k, (k + 1) * count x n."""
+        if k not in self._orders:
+            values = self.values[:k + 1]
+            K, N, width = values.shape
+            if self.dense:
+                matrix = np.zeros((K, N, self.n))
+                matrix[:, np.arange(N)[:, None], self.cols] = values
+                matrix = matrix.reshape(K * N, self.n)
+            else:
+                matrix = sp.csr_matrix((values.ravel(), np.tile(self.cols.ravel(), K),
+                                        np.arange(0, values.size + 1, width)), shape=(K * N, self.n))
+            self._orders[k] = matrix
+        return self._orders[k]
 
 
 def v_stage(net_v: np.ndarray, shape: tuple, bv: Basis, L: int) -> np.ndarray:

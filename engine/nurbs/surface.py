@@ -177,14 +177,16 @@ class NurbsSurface:
                                                    ev.Basis(self.degree_v, self.knots_v, v[near], L - 1), L))
         return side
 
-    def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs, side: dict | None = None) -> dict:
+    def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs, side: dict | None = None,
+                         bu: ev.Basis | None = None) -> dict:
         """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
-        evaluated relative to its point. ``side`` is :meth:`_v_side` of (v, pairs), if already known."""
+        evaluated relative to its point. ``side`` is :meth:`_v_side` of (v, pairs) and ``bu`` the
+        basis at u, if already known."""
         pairs = ev.closure(pairs)
         side = self._v_side(v, pairs) if side is None else side
         ku = max(k for k, _ in pairs)
         shape = self._net(None)[0].shape
-        bu = ev.Basis(self.degree_u, self.knots_u, u, ku)
+        bu = ev.Basis(self.degree_u, self.knots_u, u, ku) if bu is None else bu
         D = self._finish(None, ev.u_stage(side[None][1], shape, bu, pairs))
         for edge in sorted(self.collapsed_edges):
             if edge[0] == "u":
@@ -234,10 +236,11 @@ class NurbsSurface:
         if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
             pairs = ev.closure(pairs)
             side = self._v_side(v[0], pairs)
+            bu = ev.Basis(self.degree_u, self.knots_u, u[:, 0], max(k for k, _ in pairs))
             step = max(1, _GRID_BLOCK // v.shape[1])
             for i in range(0, u.shape[0], step):
                 rows = slice(i, i + step)
-                yield rows, self._grid_components(u[rows, 0], v[0], pairs, side), u[rows], v
+                yield rows, self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step)), u[rows], v
         else:
             ub, vb = _broadcast(u, v)
             table = self._scattered(ub.ravel(), vb.ravel(), max(k + l for k, l in pairs))
