@@ -5,7 +5,14 @@
 that one with the remaining arguments.
 """
 import importlib
+import os
 import sys
+
+# One BLAS thread for every peer, set before numpy loads: these problems are far below the size
+# where BLAS threads pay, and on a shared 2-core machine a threaded 100 x 100 solve waits for a
+# scheduler tick (measured: 0.2 ms alone, 28-40 ms next to one busy process).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 def main(argv: list[str]) -> int:

@@ -12,21 +12,25 @@ Same inputs for all three:
     no curvature) with K and H from the fundamental forms in numpy; geomdl's derivatives API per
     point (pure Python) on a 50 x 50 sub-grid, its time scaled by 16 to the 40 000 points.
 
-Times are the best of ``repeats`` runs (geomdl: one run). Results are cross-checked (the largest
+Times are the best of ``repeats`` runs (geomdl: one run), with one BLAS thread for everyone. Results are cross-checked (the largest
 difference of each output between the engine and each peer is printed) so that the timed work
 is the same work. Not a test: nothing here asserts a time.
 """
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import time
 from dataclasses import dataclass
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):  # see bench/__main__.py
+    os.environ.setdefault(_var, "1")
 
-from engine import grids
-from engine.loft import interpolate_surface
+import numpy as np  # noqa: E402  (after the BLAS thread setting)
+
+from engine import grids  # noqa: E402
+from engine.loft import interpolate_surface  # noqa: E402
 
 GRID = 100
 SAMPLES = 200
@@ -146,7 +150,8 @@ def run(repeats: int = 15, grid: int = GRID, samples: int = SAMPLES, geomdl_samp
     eval_diff = {"splipy": {n: float(np.abs(a - b).max()) for n, a, b in zip(names, reference, peers)},
                  "geomdl": {n: float(np.abs(a - b).max()) for n, a, b in zip(names, sub, geo_result)}}
     return {"loft": loft, "eval": evaluation, "separate": separate, "loft_diff": loft_diff, "eval_diff": eval_diff,
-            "grid": grid, "samples": samples, "repeats": repeats, "versions": versions(), "machine": machine()}
+            "grid": grid, "samples": samples, "repeats": repeats, "versions": versions(), "machine": machine(),
+            "blas_threads": os.environ.get("OPENBLAS_NUM_THREADS", "default")}
 
 
 def versions() -> dict:
@@ -187,7 +192,8 @@ def format_report(r: dict) -> str:
         f"(b) with the engine's three separate calls (evaluate_grid, normal_grid, curvature_grid): "
         f"{1e3 * r['separate']:.2f} ms, engine/splipy {r['separate'] / r['eval'].splipy:.2f}, "
         f"geomdl/engine {r['eval'].geomdl / r['separate']:.0f}.",
-        f"Times: best of {r['repeats']} runs (geomdl: one run). Goal: engine/splipy <= 1, geomdl/engine >= 1000.",
+        f"Times: best of {r['repeats']} runs (geomdl: one run), BLAS threads: {r['blas_threads']}. "
+        "Goal: engine/splipy <= 1, geomdl/engine >= 1000.",
         "Cross-check, largest difference from the engine: loft control points "
         + ", ".join(f"{k} {v:.1e}" for k, v in r["loft_diff"].items()) + "; geometry "
         + "; ".join(f"{k} " + ", ".join(f"{n} {d:.1e}" for n, d in v.items()) for k, v in r["eval_diff"].items()) + ".",
