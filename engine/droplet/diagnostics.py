@@ -100,8 +100,8 @@ def _apex_height(surface: NurbsSurface) -> float:
     z = surface.evaluate_grid(u, v)[..., 2]
     i, j = np.unravel_index(np.argmax(z), z.shape)
     best = z[i, j]
-    if i == 0 and "u0" in surface.collapsed_edges:
-        return float(best)
+    if i <= 4 and "u0" in surface.collapsed_edges:
+        return max(float(best), _top_near_apex(surface, u[min(i + 2, len(u) - 1)]))
     x = np.array([u[i], v[j]])
     for _ in range(8):
         d = surface.derivatives(x[0], x[1], 2)[..., 2]
@@ -113,6 +113,21 @@ def _apex_height(surface: NurbsSurface) -> float:
             break
         best = max(best, float(surface.evaluate(x[0], x[1])[2]))
     return float(best)
+
+
+def _top_near_apex(surface: NurbsSurface, u_max: float, meridians: int = 256) -> float:
+    """Highest z next to a collapsed apex, where (u, v) Newton is singular: maximise z along many
+    meridians (regular curves through the apex) by Newton in u, clamped to [u0, u_max]."""
+    u0 = surface.domain_u[0]
+    lo, hi = surface.domain_v
+    v = np.linspace(lo, hi, meridians, endpoint=False)
+    u = np.full_like(v, 0.5 * (u0 + u_max))
+    for _ in range(12):
+        d = surface.derivatives(u, v, 2)[..., 2]
+        zu, zuu = d[:, 1, 0], d[:, 2, 0]
+        step = np.where(zuu < 0, -zu / np.where(zuu < 0, zuu, -1.0), 0.0)
+        u = np.clip(u + step, u0, u_max)
+    return float(surface.evaluate(u, v)[:, 2].max())
 
 
 def diagnose(droplet: Droplet) -> Diagnostics:

@@ -31,15 +31,15 @@ def motion_directions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
     """
     surface = droplet.surface
     u, v = droplet.params
-    d = surface.derivatives_grid(u, v, 1)
-    normals = surface.normal_grid(u, v)
-    directions = normals.copy()
+    directions = surface.normal_grid(u, v)
     movable = ~droplet.contact_mask
     if droplet.physics.pinned:
         return directions, movable
     if droplet.layout == "polar":
-        directions[-1] = _outward_in_plane(d[-1, :, 0, 1])
+        line = surface.derivatives(np.full_like(v, u[-1]), v, 1)
+        directions[-1] = _outward_in_plane(line[:, 0, 1])
     else:
+        d = surface.derivatives_grid(u, v, 1)
         su, sv = d[..., 1, 0, :], d[..., 0, 1, :]
         edge = np.zeros_like(directions)
         edge[:, 0] += _outward_in_plane(su[:, 0])      # v = 0, traversed along +u

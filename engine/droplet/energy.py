@@ -18,7 +18,7 @@ grid use the layout (Qu, 3, Qv) so that every product is one BLAS call.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -59,6 +59,7 @@ class Evaluation:
     base_area: float
     grad_energy: np.ndarray | None = None
     grad_volume: np.ndarray | None = None
+    _pending: tuple | None = field(default=None, repr=False)
 
     @property
     def energy(self) -> float:
@@ -127,6 +128,18 @@ class EnergyModel:
         self.nodes_u, self.nodes_v = xu, xv
         self.W = self.wv[:, None] * self.wu[None, :]  # (Qv, Qu): node (u_i, v_j) at [j, i]
         self.boundary = _Boundary(droplet, ng)
+        if self.layout == "polar":  # the contact row u = 1 at the data azimuths, for per-step angles
+            end = np.array([lofter.knots_u[-1]])
+            self._line_u = basis_matrices(p, lofter.knots_u, end, 1)[:, 0]  # (2, nu)
+            self._line_v = basis_matrices(p, lofter.knots_v, lofter.params_v, 1, fold=fold_v)  # (2, n, nv)
+
+    def contact_angles(self, P: np.ndarray) -> np.ndarray:
+        """Contact angles (radians) at the contact-line data points of a polar grid, from P directly."""
+        row0 = np.tensordot(self._line_u[0], P, axes=1)  # (nv, 3): S(1, .) control row
+        row1 = np.tensordot(self._line_u[1], P, axes=1)  # d/du at u = 1
+        su, sv = self._line_v[0] @ row1, self._line_v[1] @ row0
+        n = np.cross(su, sv)
+        return np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2])
 
     # ------------------------------------------------------------------ forward
     def fields(self, P: np.ndarray) -> Fields:
@@ -166,6 +179,8 @@ class EnergyModel:
         """Energy terms at control points P (nu, nv, 3); gradients too unless ``gradient=False``.
 
         ``fields`` may pass the precomputed fields of P (the line search's linear combinations).
+        Without the gradient the intermediate arrays are kept, so ``add_gradient`` can complete an
+        accepted trial later without repeating the forward pass.
         """
         f = self.fields(P) if fields is None else fields
         W = self.W
@@ -179,13 +194,23 @@ class EnergyModel:
         volume = float(np.sum(zJW))
         G = physics.gravity
         gravity_term = 0.5 * G * float(np.sum(z * zJW))
-        wetting, base_area, g_wet = self._wetting(P, physics, gradient)
+        wetting, base_area, _ = self._wetting(P, physics, False)
         out = Evaluation(area, volume, gravity_term, wetting, base_area)
-        if not gradient:
-            return out
+        out._pending = (P, physics, f, nx, ny, J, dA, z, zW)
+        if gradient:
+            self.add_gradient(out)
+        return out
+
+    def add_gradient(self, ev: Evaluation) -> Evaluation:
+        """Fill ``grad_energy`` and ``grad_volume`` of an evaluation made without them."""
+        if ev.grad_energy is not None:
+            return ev
+        P, physics, f, nx, ny, J, dA, z, zW = ev._pending
+        W = self.W
+        G = physics.gravity
+        (xu, yu, zu), (xv, yv, zv) = f.Su.transpose(1, 0, 2), f.Sv.transpose(1, 0, 2)
         inv = W / np.where(dA > 0, dA, 1.0)
         mx, my, mz = nx * inv, ny * inv, J * inv  # W * unit normal
-        zWg = zW * (1.0 + 0.5 * G * z)  # volume weight plus the gravity term's
         # d|n|/dSu = Sv x n, d|n|/dSv = n x Su; dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0)
         dSu = np.empty((z.shape[0], 5, z.shape[1]))
         dSv = np.empty_like(dSu)
@@ -200,7 +225,7 @@ class EnergyModel:
         np.multiply(yu, -zW, out=dSv[:, 3])
         np.multiply(xu, zW, out=dSv[:, 4])
         if G:
-            gz = zWg - zW  # 0.5 G z^2 W
+            gz = 0.5 * G * z * zW
             dSu[:, 0] += yv * gz
             dSu[:, 1] -= xv * gz
             dSv[:, 0] -= yu * gz
@@ -209,17 +234,18 @@ class EnergyModel:
         np.multiply(J, G * zW, out=dSz[:, 0])
         np.multiply(J, W, out=dSz[:, 1])
         grads = self._backprop(dSu, dSv, dSz)
-        out.grad_energy = grads[0] + g_wet
-        out.grad_volume = grads[1]
-        return out
+        ev.grad_energy = grads[0] + self._wetting(P, physics, True)[2]
+        ev.grad_volume = grads[1]
+        ev._pending = None
+        return ev
 
     def _wetting(self, P: np.ndarray, physics: Physics, gradient: bool):
         """Wetting energy -integral(cos theta_Y dA) over the base, base area, and its gradient."""
         grad = np.zeros(P.shape) if gradient else None
         base_area = 0.0
         flux = 0.0  # integral of cos(theta_Y) over the base when theta_Y varies
-        field = physics.young_angle_field is not None
-        if field:
+        patterned = physics.young_angle_field is not None
+        if patterned:
             flux = self._base_integral(P, physics)
         for index, B, w, C, T in self.boundary.curves(P):
             base_area += 0.5 * float(np.sum(w * (C[:, 0] * T[:, 1] - C[:, 1] * T[:, 0])))
@@ -229,7 +255,7 @@ class EnergyModel:
                 normal_flux = np.stack([T[:, 1], -T[:, 0], np.zeros(len(C))], axis=1)
                 g = -(B[0].T @ ((w * f)[:, None] * normal_flux))
                 np.add.at(grad.reshape(-1, 3), index, g)
-        if not field:
+        if not patterned:
             flux = float(physics.cos_young(np.zeros(1), np.zeros(1))[0]) * base_area
         return -flux, base_area, grad
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..grids import polar_angles
+from ..loft.parameters import row_parameters
 from .model import Droplet
 
 _FINE = 16  # samples per data interval for arc lengths
@@ -130,17 +131,24 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     return pts
 
 
+PARAMETER_TOLERANCE = 0.1  # keep the lofting while the new chord parameters move less than this
+                           # fraction of the smallest parameter step
+
+
 def resample(droplet: Droplet) -> Droplet:
-    """Data points redistributed to their target spacing on the current surface, with new parameters.
+    """Data points redistributed to their target spacing on the current surface.
 
     Contact-line points keep their positions when the line is pinned, and stay on the substrate
-    when it is free.
+    when it is free. The redistributed points sit at their target arc-length fractions, which is
+    what their chord-length parameters were computed from, so the lofting (parameters, knots,
+    factorisations) is kept while the new points' own chord parameters stay within
+    ``PARAMETER_TOLERANCE`` of it; otherwise they get new parameters and knots.
     """
     tu, tv = target_fractions(droplet)
     pinned = droplet.physics.pinned
     polar = droplet.layout == "polar"
     pts = _redistribute_along_u(droplet, tu, keep_ends=pinned or not polar)
-    step1 = droplet.reparameterized(pts)
+    step1 = droplet.with_points(pts)
     m = droplet.shape[0]
     if polar:
         rows = slice(1, m - 1 if pinned else m)
@@ -154,4 +162,16 @@ def resample(droplet: Droplet) -> Droplet:
     if pinned:
         contact = droplet.contact_mask
         pts[contact] = droplet.points[contact]
+    if parameters_still_fit(droplet, pts):
+        return droplet.with_points(pts)
     return droplet.reparameterized(pts)
+
+
+def parameters_still_fit(droplet: Droplet, points: np.ndarray) -> bool:
+    """Whether the chord-length parameters of ``points`` are within tolerance of the droplet's."""
+    polar = droplet.layout == "polar"
+    tu = row_parameters(np.swapaxes(points, 0, 1), "chord")
+    tv = row_parameters(points, "chord", closed=polar)
+    u, v = droplet.params
+    step = min(np.diff(u).min(), np.diff(v).min())
+    return max(np.abs(tu - u).max(), np.abs(tv - v).max()) <= PARAMETER_TOLERANCE * step

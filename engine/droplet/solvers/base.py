@@ -95,9 +95,13 @@ class Stepper:
     def _energy_volume(self) -> tuple[float, float]:
         raise NotImplementedError
 
+    def _contact_angles(self) -> np.ndarray:
+        """Contact angles (radians) at the contact-line data points; subclasses may know faster ways."""
+        return contact_angles_at_points(self.state)
+
     def _record(self, residual: float) -> StepRecord:
         energy, volume = self._energy_volume()
         target = self.state.physics.volume
-        angle = float(np.degrees(np.mean(contact_angles_at_points(self.state))))
+        angle = float(np.degrees(np.mean(self._contact_angles())))
         return StepRecord(self.steps, energy, volume, (volume - target) / target, angle, float(residual),
                           self.wall_s)

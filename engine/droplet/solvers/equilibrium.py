@@ -26,13 +26,13 @@ import numpy as np
 from ..dofs import NormalDofs
 from ..energy import EnergyModel, Evaluation, Fields, solve_cubic_nearest
 from ..model import Droplet
-from ..preconditioner import Metric, sobolev_metric
+from ..preconditioner import Metric, MetricAssembler
 from ..resample import grid_quality, resample
 from .base import Stepper
 
 _ARMIJO = 1e-4
 _MAX_HALVINGS = 30
-_STEP_FRACTION = 0.3     # a step moves no control point by more than this fraction of the spacing
+_STEP_FRACTION = 0.6     # a step moves no control point by more than this fraction of the spacing
 _REBASE_FRACTION = 1.0   # re-base once some point moved this fraction of the spacing since the last
 _RESAMPLE_QUALITY = 0.25  # resample once a point is this fraction of a spacing off its target
 _FINAL_QUALITY = 0.03    # at convergence points must be this close to their targets, else resample
@@ -67,15 +67,18 @@ class EquilibriumSolver(Stepper):
         self._final_resamples = 0
         self._metric_age = 0
         self.metric: Metric | None = None
+        self._assembler: MetricAssembler | None = None
+        self.model: EnergyModel | None = None
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
 
     # -------------------------------------------------------------- state
     def _adopt(self, droplet: Droplet) -> None:
-        """Start from a droplet with its own lofting (at creation and after a resample)."""
+        """Start from a droplet (at creation and after a resample); its lofting may be new."""
+        if getattr(self, "model", None) is None or droplet.lofter is not self.state.lofter:
+            self.model = EnergyModel(droplet, self.points_per_span)
         self.state = droplet
-        self.model = EnergyModel(droplet, self.points_per_span)
         self.P = np.ascontiguousarray(droplet.control_points)
         self.fields = self.model.fields(self.P)
         self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE)
@@ -88,7 +91,9 @@ class EquilibriumSolver(Stepper):
         """
         self.dofs = NormalDofs(self.state)
         if metric:
-            self.metric = Metric(sobolev_metric(self.state, self.dofs))
+            if self._assembler is None or not self._assembler.fits(self.state, self.dofs):
+                self._assembler = MetricAssembler(self.state, self.dofs)
+            self.metric = Metric(self._assembler.assemble(self.state, self.dofs))
             self._metric_age = 0
         self.P_ref = self.P.copy()
         self.w = np.zeros(self.dofs.size)
@@ -137,6 +142,9 @@ class EquilibriumSolver(Stepper):
             alphas.append(alpha)
             Q -= np.outer(y, alpha)
         R = self.metric.solve(Q)
+        if self.pairs:  # scale H0 = gamma K^-1 to the newest curvature pair (Nocedal & Wright 7.20)
+            s_new, y_new, rho_new = self.pairs[-1]
+            R *= (1.0 / rho_new) / float(y_new @ self.metric.solve(y_new))
         for (s, y, rho), alpha in zip(self.pairs, reversed(alphas)):
             beta = rho * (y @ R)
             R += np.outer(s, alpha - beta)
@@ -197,8 +205,9 @@ class EquilibriumSolver(Stepper):
                     below = True
                     step *= 0.5
                     continue
-                trial = self.model.evaluate(P, self.state.physics, fields=trial_fields)
+                trial = self.model.evaluate(P, self.state.physics, gradient=False, fields=trial_fields)
                 if np.isfinite(trial.energy) and trial.energy <= energy + _ARMIJO * step * slope:
+                    self.model.add_gradient(trial)
                     self._accept(P, trial_fields, self.w + step * p + t * self.h, trial, g, a, lam)
                     return residual, "stepped"
             step *= 0.5
@@ -246,6 +255,11 @@ class EquilibriumSolver(Stepper):
 
     def _energy_volume(self) -> tuple[float, float]:
         return self.eval.energy, self.eval.volume
+
+    def _contact_angles(self) -> np.ndarray:
+        if self.state.layout == "polar":
+            return self.model.contact_angles(self.P)
+        return super()._contact_angles()
 
 
 def _grid_spacing(points: np.ndarray) -> float:
