@@ -49,8 +49,9 @@ def _row_parameters(points: np.ndarray, kind: str, closed: bool) -> np.ndarray:
         if not keep.any():
             raise ValueError("points: every row has zero length, so no parameters can be computed")
         steps, total = steps[keep], total[keep]
-    cum = np.cumsum(steps, axis=1) / total[:, None]
-    t = np.concatenate([[0.0], cum.mean(axis=0)])
+    # the mean of the rows' cumulative fractions is the cumulative sum of their mean fractions
+    # (both are linear): one cumulative sum of n values instead of one per row
+    t = np.concatenate([[0.0], np.cumsum((steps / total[:, None]).mean(axis=0))])
     if closed:
         t = t[:-1]
     else:
