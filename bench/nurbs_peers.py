@@ -12,9 +12,9 @@ Same inputs for all three:
     no curvature) with K and H from the fundamental forms in numpy; geomdl's derivatives API per
     point (pure Python) on a 50 x 50 sub-grid, its time scaled by 16 to the 40 000 points.
 
-Times are the best of ``repeats`` runs (geomdl: one run), with one BLAS thread for everyone. Results are cross-checked (the largest
-difference of each output between the engine and each peer is printed) so that the timed work
-is the same work. Not a test: nothing here asserts a time.
+Times are the best of ``repeats`` runs (geomdl: one run), with one BLAS thread for everyone.
+Results are cross-checked (the largest difference of each output between the engine and each
+peer is printed) so that the timed work is the same work. Not a test: nothing here asserts a time.
 """
 from __future__ import annotations
 
@@ -132,7 +132,8 @@ def run(repeats: int = 15, grid: int = GRID, samples: int = SAMPLES, geomdl_samp
     loft = Timing(engine=best_of(lambda: interpolate_surface(points, DEGREE, DEGREE, "chord"), repeats),
                   splipy=best_of(lambda: splipy_loft(points), repeats), geomdl=geomdl_loft_time)
     loft_diff = {"splipy": float(np.abs(ours.control_points - theirs.controlpoints).max()),
-                 "geomdl": float(np.abs(ours.control_points - np.reshape(geo.ctrlpts, ours.control_points.shape)).max())}
+                 "geomdl": float(np.abs(ours.control_points
+                                        - np.reshape(geo.ctrlpts, ours.control_points.shape)).max())}
 
     u = v = np.linspace(0.0, 1.0, samples)
     reference = engine_geometry(ours, u, v)
@@ -144,7 +145,8 @@ def run(repeats: int = 15, grid: int = GRID, samples: int = SAMPLES, geomdl_samp
     sub = engine_geometry(ours, ug, vg)
     evaluation = Timing(engine=best_of(lambda: engine_geometry(ours, u, v), repeats),
                         splipy=best_of(lambda: splipy_geometry(theirs, u, v), repeats), geomdl=geomdl_eval,
-                        geomdl_note=f"{geomdl_samples} x {geomdl_samples} points, time x {(samples / geomdl_samples) ** 2:g}")
+                        geomdl_note=f"{geomdl_samples} x {geomdl_samples} points, "
+                                    f"time x {(samples / geomdl_samples) ** 2:g}")
     separate = best_of(lambda: engine_three_calls(ours, u, v), repeats)
     names = ("points", "normals", "K", "H")
     eval_diff = {"splipy": {n: float(np.abs(a - b).max()) for n, a, b in zip(names, reference, peers)},
@@ -196,7 +198,8 @@ def format_report(r: dict) -> str:
         "Goal: engine/splipy <= 1, geomdl/engine >= 1000.",
         "Cross-check, largest difference from the engine: loft control points "
         + ", ".join(f"{k} {v:.1e}" for k, v in r["loft_diff"].items()) + "; geometry "
-        + "; ".join(f"{k} " + ", ".join(f"{n} {d:.1e}" for n, d in v.items()) for k, v in r["eval_diff"].items()) + ".",
+        + "; ".join(f"{k} " + ", ".join(f"{n} {d:.1e}" for n, d in v.items())
+                    for k, v in r["eval_diff"].items()) + ".",
         "Versions: " + ", ".join(f"{k} {v}" for k, v in r["versions"].items()) + ".",
         f"Machine: {r['machine']['cpu']}, nproc {r['machine']['nproc']}, {r['machine']['platform']}.",
     ]

@@ -221,7 +221,8 @@ def test_every_public_function_has_a_case():
     public |= {n for n, f in vars(engine.grids).items() if inspect.isfunction(f) and not n.startswith("_")
                and f.__module__ == "engine.grids"}
     public |= {"circle", "revolve", "sphere", "torus"}
-    public -= {"SurfaceCurvature", "SurfaceGeometry", "IllConditionedWarning", "PARAMETERIZATIONS"}  # not callables taking input
+    # not callables taking input
+    public -= {"SurfaceCurvature", "SurfaceGeometry", "IllConditionedWarning", "PARAMETERIZATIONS"}
     methods = {"evaluate", "derivatives", "derivatives_grid", "evaluate_grid", "normal", "normal_grid",
                "curvature", "curvature_grid", "geometry", "geometry_grid", "from_points", "loft",
                "control_points"}

@@ -15,7 +15,8 @@ def _grid(text: str) -> tuple[int, int]:
     try:
         rows, columns = (int(x) for x in text.lower().split("x"))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"--grid must look like ROWSxCOLUMNS (e.g. 33x32), got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"--grid must look like ROWSxCOLUMNS (e.g. 33x32), got {text!r}") from None
     if rows < 4 or columns < 4:
         raise argparse.ArgumentTypeError(f"--grid needs at least 4 rows and 4 columns, got {text!r}")
     return rows, columns
@@ -35,7 +36,8 @@ def add_parser(sub):
     p = sub.add_parser("loft-table", help="loft the report's hemisphere at several grids and degrees",
                        description=__doc__.splitlines()[0])
     p.add_argument("--grid", type=_grid, action="append", metavar="ROWSxCOLUMNS",
-                   help="polar grid size (repeatable); default: 17x16, 33x32, 65x64, 100x100 and the report's case")
+                   help="polar grid size (repeatable); default: 17x16, 33x32, 65x64, 100x100 and "
+                        "the report's case")
     p.add_argument("--degree", type=_degree, action="append",
                    help="degree in both directions (repeatable); default 3, 4, 5 (and 99 on 100x100)")
     p.add_argument("--samples", type=int, nargs=2, default=DEFAULT_SAMPLES, metavar=("NU", "NV"),

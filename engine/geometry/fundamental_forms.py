@@ -52,8 +52,8 @@ def _table(d, order: int, name: str = "d") -> np.ndarray:
     """A derivative table (..., K + 1, L + 1, 3) holding at least the entries up to ``order``."""
     d = _array(d, name)
     if d.ndim < 3 or d.shape[-1] != 3 or d.shape[-3] < order + 1 or d.shape[-2] < order + 1:
-        raise ValueError(f"{name} must be a derivative table of shape (..., K + 1, L + 1, 3) with K, L >= {order}, "
-                         f"got shape {d.shape}")
+        raise ValueError(f"{name} must be a derivative table of shape (..., K + 1, L + 1, 3) with "
+                         f"K, L >= {order}, got shape {d.shape}")
     return d
 
 

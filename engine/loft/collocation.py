@@ -52,8 +52,8 @@ class Collocation:
             span = _find_span(degree, knots, n, sites)
             values = _ders_basis(degree, knots, span, sites, 0)[:, 0]
             cols = span[:, None] - degree + np.arange(degree + 1)
-            self.matrix = sp.csr_matrix((values.ravel(), cols.ravel(), np.arange(0, values.size + 1, degree + 1)),
-                                        shape=(n, n)).tocsc()
+            indptr = np.arange(0, values.size + 1, degree + 1)
+            self.matrix = sp.csr_matrix((values.ravel(), cols.ravel(), indptr), shape=(n, n)).tocsc()
             # a band needs no fill-reducing order (and SuperLU's transposed solves are 3x slower, so
             # A itself is factorised, not the A^T its CSR arrays would give for free)
             self._lu = spla.splu(self.matrix, permc_spec="NATURAL")

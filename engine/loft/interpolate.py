@@ -156,7 +156,8 @@ class Lofter:
                             periodic_u=self.periodic_u, periodic_v=self.periodic_v)
 
 
-def _pin_collapsed_ends(data: np.ndarray, control: np.ndarray, periodic_u: bool, periodic_v: bool) -> np.ndarray:
+def _pin_collapsed_ends(data: np.ndarray, control: np.ndarray, periodic_u: bool,
+                        periodic_v: bool) -> np.ndarray:
     """Control rows of collapsed end rows (an apex: one point repeated) set to that point exactly.
 
     In exact arithmetic they are that point already: the first (last) row of a clamped collocation

@@ -52,13 +52,15 @@ class LoftRow:
     eval_seconds: float
 
 
-def hemisphere_row(rows: int, columns: int, degree: int, samples: tuple[int, int] = DEFAULT_SAMPLES) -> LoftRow:
+def hemisphere_row(rows: int, columns: int, degree: int,
+                   samples: tuple[int, int] = DEFAULT_SAMPLES) -> LoftRow:
     """Loft the rows x columns polar hemisphere at ``degree`` in both directions and measure it."""
     rows = check_degree(rows, "rows", minimum=4)
     columns = check_degree(columns, "columns", minimum=4)
     degree = check_degree(degree, "degree")
     if degree > min(rows, columns) - 1:
-        raise ValueError(f"degree must be at most min(rows, columns) - 1 = {min(rows, columns) - 1}, got {degree}")
+        raise ValueError(f"degree must be at most min(rows, columns) - 1 = {min(rows, columns) - 1}, "
+                         f"got {degree}")
     su, sv = (check_degree(s, "samples", minimum=2) for s in samples)
     pts = hemisphere_polar_grid(rows, columns)
     with warnings.catch_warnings(record=True) as caught:

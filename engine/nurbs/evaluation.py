@@ -126,7 +126,8 @@ def scattered_table(net: np.ndarray, degree_u: int, knots_u: np.ndarray, degree_
 def components(table: np.ndarray, shape: tuple) -> dict:
     """A table (N, K, L, c) as {(k, l): (c,) + shape} views."""
     K, L, c = table.shape[1:]
-    return {(k, l): np.moveaxis(table[:, k, l], -1, 0).reshape((c,) + shape) for k in range(K) for l in range(L)}
+    return {(k, l): np.moveaxis(table[:, k, l], -1, 0).reshape((c,) + shape)
+            for k in range(K) for l in range(L)}
 
 
 def quotient(A: dict) -> dict:

@@ -40,7 +40,8 @@ def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     try:
         return np.broadcast_arrays(u, v)
     except ValueError:
-        raise ValueError(f"u and v must broadcast against each other, got shapes {u.shape} and {v.shape}") from None
+        raise ValueError(f"u and v must broadcast against each other, got shapes {u.shape} and "
+                         f"{v.shape}") from None
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -115,7 +116,8 @@ class NurbsSurface:
 
         def spread(row: np.ndarray) -> float:
             return float(np.abs(row - row[0]).max())
-        rows = {"u0": (P[0], P[1]), "u1": (P[-1], P[-2]), "v0": (P[:, 0], P[:, 1]), "v1": (P[:, -1], P[:, -2])}
+        rows = {"u0": (P[0], P[1]), "u1": (P[-1], P[-2]),
+                "v0": (P[:, 0], P[:, 1]), "v1": (P[:, -1], P[:, -2])}
         return frozenset(name for name, (row, inner) in rows.items()
                          if spread(row) <= 1e-12 * max(float(np.abs(row).max()), spread(inner), 1e-300))
 
@@ -192,8 +194,8 @@ class NurbsSurface:
             if edge[0] == "u":
                 near = self._near(edge, u)
                 if near.any():
-                    part = self._finish(edge, ev.u_stage(side[edge][1], shape,
-                                                         ev.Basis(self.degree_u, self.knots_u, u[near], ku), pairs))
+                    near_u = ev.Basis(self.degree_u, self.knots_u, u[near], ku)
+                    part = self._finish(edge, ev.u_stage(side[edge][1], shape, near_u, pairs))
                     for kl, value in part.items():
                         D[kl][:, near] = value
             elif edge in side:
@@ -240,7 +242,8 @@ class NurbsSurface:
             step = max(1, _GRID_BLOCK // v.shape[1])
             for i in range(0, u.shape[0], step):
                 rows = slice(i, i + step)
-                yield rows, self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step)), u[rows], v
+                D = self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step))
+                yield rows, D, u[rows], v
         else:
             ub, vb = _broadcast(u, v)
             table = self._scattered(ub.ravel(), vb.ravel(), max(k + l for k, l in pairs))
@@ -294,8 +297,8 @@ class NurbsSurface:
     def _grid_params(self, u, v) -> tuple[np.ndarray, np.ndarray]:
         u, v = self._params(np.atleast_1d(u), np.atleast_1d(v))
         if u.ndim != 1 or v.ndim != 1:
-            raise ValueError(f"u and v of a tensor grid must be 1-D arrays of parameters, got shapes {u.shape} "
-                             f"and {v.shape}")
+            raise ValueError(f"u and v of a tensor grid must be 1-D arrays of parameters, got shapes "
+                             f"{u.shape} and {v.shape}")
         return u, v
 
     def evaluate(self, u, v) -> np.ndarray:
@@ -414,8 +417,9 @@ class NurbsSurface:
             xu, wu = span_rule(self.knots_u, p, n_u)
             xv, wv = span_rule(self.knots_v, q, n_v)
             step = max(1, _BLOCK_POINTS // xu.size)
+            blocks = range(0, xv.size, step)
             return float(sum(wu @ integrand(self._grid_components(xu, xv[j:j + step], _FIRST)) @ wv[j:j + step]
-                             for j in range(0, xv.size, step)))
+                             for j in blocks))
 
         if exact_u is not None and exact_v is not None:
             return integral(max(1, -(-(exact_u + 1) // 2)), max(1, -(-(exact_v + 1) // 2)))
