@@ -391,6 +391,8 @@ def test_degree_99_warns_with_the_estimate():
     for m in messages:
         assert _condition_in(m) > 1e10
         assert "degree 99" in m and "3 to 5" in m
+    # the warning points at the caller's line, not at the engine's internals
+    assert {w.filename for w in record if issubclass(w.category, IllConditionedWarning)} == {__file__}
 
 
 def test_warning_states_the_true_condition_number():

@@ -10,6 +10,8 @@ start up.)
 """
 from __future__ import annotations
 
+import os
+import sys
 import warnings
 
 import numpy as np
@@ -20,6 +22,18 @@ from ..nurbs.basis import _ders_basis, _find_span, basis_matrices
 
 CONDITION_WARNING = 1e10
 _EXACT_CONDITION_MAX = 400  # up to this size the 1-norm condition number is computed exactly
+
+
+_ENGINE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def _caller_level() -> int:
+    """warnings.warn's stacklevel naming the first frame outside the engine (the user's call), so
+    that a warning points at the loft that caused it, wherever the engine called from."""
+    frame, level = sys._getframe(1), 1
+    while frame is not None and os.path.abspath(frame.f_code.co_filename).startswith(_ENGINE + os.sep):
+        frame, level = frame.f_back, level + 1
+    return level
 
 
 class IllConditionedWarning(UserWarning):
@@ -64,7 +78,8 @@ class Collocation:
             warnings.warn(
                 f"interpolation in {name} with degree {degree} on {n} points has condition estimate "
                 f"{self.condition:.1e} > {CONDITION_WARNING:.0e}: the surface between the data points is "
-                f"dominated by rounding error; use degree 3 to 5", IllConditionedWarning, stacklevel=4)
+                f"dominated by rounding error; use degree 3 to 5", IllConditionedWarning,
+                stacklevel=_caller_level())
 
     def _condition(self) -> float:
         """||A||_1 ||A^-1||_1.
