@@ -138,7 +138,8 @@ def step_machine():
             results["errors"].append("the Droplet tab never showed its panels")
             finish(False)
             return None
-        x, y = screen_xy(window, sidebar, 0.5, 0.7)
+        x, y = screen_xy(window, sidebar, 1.0, 0.9)  # the tab strip: Ctrl+wheel over a field would change it
+        x = str(int(x) - 8)
         xdo("mousemove", x, y)
         xdo("keydown", "ctrl", "click", "5", "keyup", "ctrl")  # Ctrl+wheel over the sidebar: next tab
         state["wheel"] += 1
