@@ -47,7 +47,7 @@ venv313: $(VENV313)/.ready
 
 # Always rebuilt (about 3 s once the wheels are in wheels/): the zips never lag behind the sources.
 extension: venv
-	$(PY) -m packaging.build all
+	$(PY) -m addon_build.build all
 
 gui-deps:
 	@missing=""; for p in $(GUI_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
@@ -84,7 +84,7 @@ demo: venv extension
 	@echo "== installing $(EXTENSION_ZIP) into a fresh Blender profile and running examples/relax_droplet.py"
 	@profile=$$(mktemp -d -t droplet-profile-XXXXXX); \
 	trap 'rm -rf "$$profile"' EXIT; \
-	$(PY) -m packaging.install $(EXTENSION_ZIP) "$$profile" && \
+	$(PY) -m addon_build.install $(EXTENSION_ZIP) "$$profile" && \
 	BLENDER_USER_RESOURCES="$$profile" $(PY) examples/relax_droplet.py --out $(OUT)
 
 loft-table: venv

@@ -38,10 +38,10 @@ def _enable():
     if not zip_path.exists():
         raise SystemExit(f"{zip_path} missing: run `make extension` first")
     profile = Path(tempfile.mkdtemp(prefix="droplet_bench_profile_"))
-    subprocess.run([sys.executable, "-m", "packaging.install", str(zip_path), str(profile)], cwd=ROOT, check=True,
+    subprocess.run([sys.executable, "-m", "addon_build.install", str(zip_path), str(profile)], cwd=ROOT, check=True,
                    capture_output=True)
     sys.path.insert(0, str(ROOT))
-    from packaging.install import enable
+    from addon_build.install import enable
     return enable(profile)
 
 

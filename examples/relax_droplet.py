@@ -84,7 +84,7 @@ def _link_repository() -> str:
     root = HERE.parent
     package = Path(tempfile.mkdtemp(prefix="droplet_dev_")) / "droplet_dev"
     package.mkdir()
-    (package / "__init__.py").symlink_to(root / "packaging" / "root_init.py")
+    (package / "__init__.py").symlink_to(root / "addon_build" / "root_init.py")
     for name in ("droplet_addon", "engine"):
         (package / name).symlink_to(root / name)
     sys.path.insert(0, str(package.parent))

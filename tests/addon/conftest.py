@@ -26,7 +26,7 @@ def profile(tmp_path_factory) -> Path:
     if not zip_path.exists():
         raise RuntimeError(f"{zip_path} is missing: build it with `make extension` (`make test` does)")
     target = tmp_path_factory.mktemp("blender_profile")
-    proc = subprocess.run([sys.executable, "-m", "packaging.install", str(zip_path), str(target)], cwd=ROOT,
+    proc = subprocess.run([sys.executable, "-m", "addon_build.install", str(zip_path), str(target)], cwd=ROOT,
                           capture_output=True, text=True, timeout=300)
     if proc.returncode != 0:
         raise RuntimeError(f"installing {zip_path.name} failed:\n{proc.stdout}\n{proc.stderr}")
@@ -36,7 +36,7 @@ def profile(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def addon(profile):
     """The enabled extension's root module (bl_ext.user_default.droplet)."""
-    from packaging.install import enable
+    from addon_build.install import enable
     return enable(profile)
 
 

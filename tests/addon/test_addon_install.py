@@ -70,7 +70,7 @@ def test_a_fresh_process_uses_the_bundled_scipy(profile):
     code = (
         "import sys; sys.path.insert(0, %r)\n"
         "from pathlib import Path\n"
-        "from packaging.install import enable\n"
+        "from addon_build.install import enable\n"
         "enable(Path(%r))\n"
         "import bpy, scipy\n"
         "bpy.ops.wm.read_homefile(use_empty=True)\n"

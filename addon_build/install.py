@@ -1,4 +1,4 @@
-"""``python -m packaging.install ZIP PROFILE``: install an extension zip the way Blender does.
+"""``python -m addon_build.install ZIP PROFILE``: install an extension zip the way Blender does.
 
 Run with a Python that has bpy. PROFILE becomes BLENDER_USER_RESOURCES (a throw-away user
 profile), and the zip goes through Blender's own ``extensions.package_install_files`` into the
@@ -47,7 +47,7 @@ def _raise(exc: BaseException) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 2:
-        print("usage: python -m packaging.install ZIP PROFILE_DIR", file=sys.stderr)
+        print("usage: python -m addon_build.install ZIP PROFILE_DIR", file=sys.stderr)
         return 2
     zip_path, profile = Path(args[0]).resolve(), Path(args[1]).resolve()
     profile.mkdir(parents=True, exist_ok=True)

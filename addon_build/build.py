@@ -1,4 +1,4 @@
-"""``python -m packaging.build [extension|legacy|all]``: the zips `make extension` ships.
+"""``python -m addon_build.build [extension|legacy|all]``: the zips `make extension` ships.
 
 - extension: downloads the manifest's wheels (once, into wheels/), stages the tree in
   build/extension, runs Blender's ``blender_ext.py build --split-platforms`` (it ships inside the
@@ -69,7 +69,7 @@ def build_legacy(dist: Path) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m packaging.build", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m addon_build.build", description=__doc__.splitlines()[0])
     parser.add_argument("what", choices=("extension", "legacy", "all"), nargs="?", default="all")
     parser.add_argument("--dist", type=Path, default=ROOT / "dist")
     args = parser.parse_args(argv)

@@ -2,7 +2,7 @@
 
 Layout of the staged tree (and of every zip built from it)::
 
-    __init__.py            packaging/root_init.py (bl_info for legacy Blender)
+    __init__.py            addon_build/root_init.py (bl_info for legacy Blender)
     blender_manifest.toml  (extension builds only)
     droplet_addon/         the Blender side, imports ``..engine`` relatively
     engine/                the numpy/scipy engine, unchanged
@@ -40,7 +40,7 @@ def bl_info_version(root_init: Path) -> str:
 def check_versions(root: Path = ROOT) -> str:
     """The manifest's version, after checking that bl_info says the same."""
     version = manifest_version(root / "blender_manifest.toml")
-    legacy = bl_info_version(root / "packaging" / "root_init.py")
+    legacy = bl_info_version(root / "addon_build" / "root_init.py")
     if version != legacy:
         raise ValueError(f"version: blender_manifest.toml says {version} but bl_info says {legacy}; make them agree")
     return version
@@ -51,7 +51,7 @@ def stage(target: Path, wheels: list[Path] | None, root: Path = ROOT) -> Path:
     if target.exists():
         shutil.rmtree(target)
     target.mkdir(parents=True)
-    shutil.copyfile(root / "packaging" / "root_init.py", target / "__init__.py")
+    shutil.copyfile(root / "addon_build" / "root_init.py", target / "__init__.py")
     for package in PACKAGES:
         shutil.copytree(root / package, target / package, ignore=_IGNORE)
     for extra in ("LICENSE", "README.md"):
