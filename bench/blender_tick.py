@@ -5,8 +5,9 @@ It installs the built extension zip (dist/, `make extension`) into a throw-away 
 subprocess, as Blender would, enables it here, and times:
 
 - a tick: one engine step (the solver's ``step()``) plus the mesh and colour write the modal
-  operator does after it (tessellate, vertices, raw curvature attributes, colour map, control
-  grid): median and quartiles over ``--ticks`` ticks of a relaxation from a bumped cap;
+  operator does after it (``display.show``: the engine's tessellation, then the Blender writes of
+  vertices, raw curvature attributes, colour map and control grid), timed in parts: median and
+  quartiles over ``--ticks`` ticks of a relaxation from a bumped cap;
 - ``bpy.ops.droplet.create(grid=128)``: the first call in the process (engine import included)
   and the median of three more.
 
@@ -61,6 +62,7 @@ def main(argv: list[str]) -> int:
     pkg = addon.__name__
     display = sys.modules[f"{pkg}.droplet_addon.display"]
     store = sys.modules[f"{pkg}.droplet_addon.store"]
+    mesh_io = sys.modules[f"{pkg}.droplet_addon.mesh_io"]
 
     bpy.ops.wm.read_homefile(use_empty=True)
     t0 = time.perf_counter()
@@ -80,18 +82,24 @@ def main(argv: list[str]) -> int:
     obj.droplet.tolerance, obj.droplet.max_steps = 1e-14, 100000
     solver = store.make_solver(obj, store.with_settings(obj, store.load(obj)))
     display.show(obj, solver.state)  # warm the tessellator cache, as the first tick of a run does
-    steps, shows, ticks = [], [], []
+    engine = sys.modules[f"{pkg}.engine.droplet"]
+    cage = store.cage_of(obj)
+    steps, tessellations, writes, ticks = [], [], [], []
     for _ in range(args.ticks):
         if solver.done:
             break
         t0 = time.perf_counter()
         solver.step()
         t1 = time.perf_counter()
-        display.show(obj, solver.state)
-        t2 = time.perf_counter()
+        smesh = store.tessellator(obj, solver.state).update(solver.state)  # what display.show does,
+        t2 = time.perf_counter()                                           # split in its two halves
+        mesh_io.write_surface(obj, smesh)
+        mesh_io.write_cage(cage, engine.control_grid(solver.state))
+        t3 = time.perf_counter()
         steps.append(t1 - t0)
-        shows.append(t2 - t1)
-        ticks.append(t2 - t0)
+        tessellations.append(t2 - t1)
+        writes.append(t3 - t2)
+        ticks.append(t3 - t0)
     n_vertices = len(obj.data.vertices)
     ms = lambda q: " / ".join(f"{1e3 * x:.2f}" for q_ in [q] for x in q_)  # noqa: E731
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python "
@@ -102,7 +110,10 @@ def main(argv: list[str]) -> int:
     print(f"| tick, {args.grid} x {args.grid} grid ({n_vertices} mesh vertices): engine step + mesh and colour write "
           f"({len(ticks)} ticks) | {ms(_quartiles(ticks))} | median <= 10 |")
     print(f"| - engine step alone | {ms(_quartiles(steps))} | |")
-    print(f"| - mesh, attributes, colours, control grid | {ms(_quartiles(shows))} | |")
+    print(f"| - tessellation: points, normals, curvature (engine Tessellator.update) | "
+          f"{ms(_quartiles(tessellations))} | |")
+    print(f"| - Blender writes: vertices, curvature attributes, colour map, control grid | "
+          f"{ms(_quartiles(writes))} | |")
     print(f"| droplet.create, {args.create_grid} x {args.create_grid}: first call (engine import included) | "
           f"{1e3 * create_first:.0f} | < 1000 |")
     print(f"| droplet.create, {args.create_grid} x {args.create_grid}: median of 3 more | "
