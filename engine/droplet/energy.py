@@ -135,9 +135,11 @@ class EnergyModel:
 
     def contact_angles(self, P: np.ndarray) -> np.ndarray:
         """Contact angles (radians) at the contact-line data points of a polar grid, from P directly."""
-        row0 = np.tensordot(self._line_u[0], P, axes=1)  # (nv, 3): S(1, .) control row
-        row1 = np.tensordot(self._line_u[1], P, axes=1)  # d/du at u = 1
-        su, sv = self._line_v[0] @ row1, self._line_v[1] @ row0
+        # einsum, not BLAS: these products are tiny, and a threaded BLAS call costs more than them
+        row0 = np.einsum("k,klc->lc", self._line_u[0], P)  # (nv, 3): S(1, .) control row
+        row1 = np.einsum("k,klc->lc", self._line_u[1], P)  # d/du at u = 1
+        su = np.einsum("jl,lc->jc", self._line_v[0], row1)
+        sv = np.einsum("jl,lc->jc", self._line_v[1], row0)
         n = np.cross(su, sv)
         return np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2])
 
@@ -291,6 +293,48 @@ class EnergyModel:
         W = self.W
         return np.array([np.sum(W * z0 * j0), np.sum(W * (z0 * j1 + z1 * j0)),
                          np.sum(W * (z0 * j2 + z1 * j1)), np.sum(W * z1 * j2)])
+
+
+class VolumeLine:
+    """The volume along a line search with exact restoration: V(P + alpha Dp + t D), with D fixed.
+
+    All fields are linear in the control points, so for each trial alpha the cubic in t needs only
+    the five components of (F + alpha Fp) that enter the volume; the parts that depend on D alone
+    (its J and its z) are computed once per direction.
+    """
+
+    def __init__(self, model: "EnergyModel", F: Fields, Fp: Fields, FD: Fields):
+        self.W, self.F, self.Fp, self.FD = model.W, F, Fp, FD
+        self.bz = FD.S[:, 2]
+        self.bxu, self.byu = FD.Su[:, 0], FD.Su[:, 1]
+        self.bxv, self.byv = FD.Sv[:, 0], FD.Sv[:, 1]
+        self.Wbz = self.W * self.bz
+        j2 = self.bxu * self.byv - self.bxv * self.byu
+        self.Wj2 = self.W * j2
+        self.c3 = float(np.sum(self.Wbz * j2))
+
+    def offset(self, alpha: float, target: float) -> float:
+        """t with V(P + alpha Dp + t D) = target (NaN if the cubic has no real root)."""
+        F, Fp = self.F, self.Fp
+        z0 = F.S[:, 2] + alpha * Fp.S[:, 2]
+        xu, yu = F.Su[:, 0] + alpha * Fp.Su[:, 0], F.Su[:, 1] + alpha * Fp.Su[:, 1]
+        xv, yv = F.Sv[:, 0] + alpha * Fp.Sv[:, 0], F.Sv[:, 1] + alpha * Fp.Sv[:, 1]
+        j0 = xu * yv - xv * yu
+        j1 = xu * self.byv + self.bxu * yv - xv * self.byu - self.bxv * yu
+        Wz0 = self.W * z0
+        coeffs = [float(np.sum(Wz0 * j0)), float(np.sum(Wz0 * j1) + np.sum(self.Wbz * j0)),
+                  float(np.sum(z0 * self.Wj2) + np.sum(self.Wbz * j1)), self.c3]
+        return solve_cubic_nearest(np.array(coeffs), target)
+
+    def fields(self, alpha: float, t: float) -> Fields:
+        """Fields of P + alpha Dp + t D."""
+        F, Fp, FD = self.F, self.Fp, self.FD
+        out = []
+        for name in ("S", "Su", "Sv"):
+            a = getattr(F, name) + alpha * getattr(Fp, name)
+            a += t * getattr(FD, name)
+            out.append(a)
+        return Fields(*out)
 
 
 def solve_cubic_nearest(coeffs: np.ndarray, target: float) -> float:

@@ -24,7 +24,7 @@ from collections import deque
 import numpy as np
 
 from ..dofs import NormalDofs
-from ..energy import EnergyModel, Evaluation, Fields, solve_cubic_nearest
+from ..energy import EnergyModel, Evaluation, Fields, VolumeLine, solve_cubic_nearest
 from ..model import Droplet
 from ..preconditioner import Metric, MetricAssembler
 from ..resample import grid_quality, resample
@@ -134,17 +134,24 @@ class EquilibriumSolver(Stepper):
 
     # -------------------------------------------------------------- quasi-Newton
     def _apply_inverse(self, G: np.ndarray) -> np.ndarray:
-        """L-BFGS two-loop recursion with H0 = K^-1, on the columns of G (ndof, k) at once."""
+        """L-BFGS two-loop recursion on the columns of G (ndof, k) at once, H0 = gamma K^-1.
+
+        gamma = s.y / y.K^-1 y of the newest pair (Nocedal & Wright Eq. 7.20 in the K metric); its
+        K^-1 y rides along in the same factorised solve.
+        """
         Q = G.copy()
         alphas = []
         for s, y, rho in reversed(self.pairs):
             alpha = rho * (s @ Q)
             alphas.append(alpha)
             Q -= np.outer(y, alpha)
-        R = self.metric.solve(Q)
-        if self.pairs:  # scale H0 = gamma K^-1 to the newest curvature pair (Nocedal & Wright 7.20)
+        if self.pairs:
             s_new, y_new, rho_new = self.pairs[-1]
-            R *= (1.0 / rho_new) / float(y_new @ self.metric.solve(y_new))
+            R = self.metric.solve(np.column_stack([Q, y_new]))
+            R, Ky = R[:, :-1], R[:, -1]
+            R *= (1.0 / rho_new) / float(y_new @ Ky)
+        else:
+            R = self.metric.solve(Q)
         for (s, y, rho), alpha in zip(self.pairs, reversed(alphas)):
             beta = rho * (y @ R)
             R += np.outer(s, alpha - beta)
@@ -195,12 +202,13 @@ class EquilibriumSolver(Stepper):
         step = min(1.0, _STEP_FRACTION * self.spacing / max(np.abs(p).max(), 1e-300))
         below = False
         floor = min(-_BELOW_FRACTION * self.spacing, float(self.fields.S[:, 2].min()))
+        line = VolumeLine(self.model, self.fields, fields_p, self.fields_D)
+        target = self.state.physics.volume
         for _ in range(_MAX_HALVINGS):
-            trial_fields = self.fields.plus(fields_p, step)
-            t = self._restoring_offset(trial_fields)
+            t = line.offset(step, target)
             if np.isfinite(t):
                 P = self.P + step * Dp + t * self.D
-                trial_fields = trial_fields.plus(self.fields_D, t)
+                trial_fields = line.fields(step, t)
                 if trial_fields.S[:, 2].min() < floor:  # the liquid would sink into the substrate
                     below = True
                     step *= 0.5
