@@ -11,8 +11,10 @@ any exception is printed (a traceback in the log fails the test) and recorded.
    over several ticks; Ctrl+Z during the run must be swallowed (the run goes on);
 4. screenshot of viewport and panel mid-run; Esc; the coordinates (and everything else) must be
    bit-for-bit the "before" copy;
-5. undo for real: one step (an undo step is pushed), Ctrl+Z via ed.undo brings the state back,
-   and stepping again gives the same result (no stale cache).
+5. undo for real: a single step from a key press (F5, bound to droplet.step here: operators run
+   from events push undo steps, calls from a timer do not), Ctrl+Z brings the state back, and
+   stepping again gives the same result (no stale cache);
+6. a second run, cancelled with a right-click, restores too.
 """
 import json
 import os
@@ -115,6 +117,8 @@ def step_machine():
             finish(False)
             return None
         bpy.types.DROPLET_PT_create.append(_mark("create"))
+        keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
+        keymap.keymap_items.new("droplet.step", "F5", "PRESS")  # a real key event runs an operator
         bpy.types.DROPLET_PT_run.append(_mark("run"))
         with override():
             bpy.ops.object.select_all(action="SELECT")
@@ -213,21 +217,82 @@ def step_machine():
         results["phases"].append("escaped")
         state["phase"] = "undo"
         return 0.2
-    if phase == "undo":
+    if phase == "undo":  # a step from a real key press (F5, bound below) pushes an undo step
         obj = bpy.data.objects["Droplet"]
-        before = obj.droplet.state
-        with override():
-            bpy.ops.ed.undo_push(message="before step")
-            assert bpy.ops.droplet.step() == {"FINISHED"}
-        stepped = bpy.data.objects["Droplet"].droplet.state
-        with override():
-            bpy.ops.ed.undo()
+        state["undo_before"] = (obj.droplet.state, obj.droplet.steps)
+        with override():  # the droplet was made from a timer, which pushes no undo step: record it now
+            bpy.ops.ed.undo_push(message="droplet ready")
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        xdo("key", "F5")
+        state["phase"] = "undo_stepped"
+        state["t_key"] = time.time()
+        return 0.3
+    if phase == "undo_stepped":
         obj = bpy.data.objects["Droplet"]
-        results["undo_restores_state"] = obj.droplet.state == before and stepped != before
-        with override():
-            assert bpy.ops.droplet.step() == {"FINISHED"}
-        results["step_after_undo_matches"] = bpy.data.objects["Droplet"].droplet.state == stepped
+        if obj.droplet.steps == state["undo_before"][1] and time.time() - state["t_key"] < 5:
+            return 0.2
+        state["stepped"] = obj.droplet.state
+        results["key_step_ran"] = obj.droplet.steps == state["undo_before"][1] + 1
+        xdo("key", "ctrl+z")
+        state["phase"] = "undone"
+        state["t_key"] = time.time()
+        return 0.5
+    if phase == "undone":
+        obj = bpy.data.objects.get("Droplet")
+        if (obj is None or obj.droplet.state != state["undo_before"][0]) and time.time() - state["t_key"] < 5:
+            return 0.2
+        results["undo_restores_state"] = obj is not None and obj.droplet.state == state["undo_before"][0] \
+            and state["stepped"] != state["undo_before"][0]
+        xdo("key", "F5")  # the same step again: from the restored state, not from a stale cache
+        state["phase"] = "redone"
+        state["t_key"] = time.time()
+        return 0.5
+    if phase == "redone":
+        obj = bpy.data.objects["Droplet"]
+        if obj.droplet.state == state["undo_before"][0] and time.time() - state["t_key"] < 5:
+            return 0.2
+        results["step_after_undo_matches"] = obj.droplet.state == state["stepped"]
         results["phases"].append("undo checked")
+        state["phase"] = "right_click"
+        return 0.2
+    if phase == "right_click":  # a second run, cancelled with the right mouse button
+        obj = bpy.data.objects["Droplet"]
+        with override():
+            bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.2, width=0.3)
+        obj = bpy.data.objects["Droplet"]
+        state["before2"] = (mesh_co(obj), obj.droplet.state)
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        with override():
+            bpy.ops.droplet.relax("INVOKE_DEFAULT", budget_ms=4.0)
+        state["phase"] = "right_click_wait"
+        state["last"] = state["before2"][0]
+        state["changes"] = 0
+        return 0.05
+    if phase == "right_click_wait":
+        obj = bpy.data.objects["Droplet"]
+        co = mesh_co(obj)
+        state["changes"] += int(not np.array_equal(co, state["last"]))
+        state["last"] = co
+        if state["changes"] >= 2 and running():
+            xdo("click", "3")
+            state["phase"] = "right_click_check"
+            state["esc_at"] = time.time()
+            return 0.3
+        if not running():
+            results["errors"].append("the second run ended before the right-click")
+            finish(False)
+            return None
+        return 0.05
+    if phase == "right_click_check":
+        if running() and time.time() - state["esc_at"] < 5:
+            return 0.2
+        obj = bpy.data.objects["Droplet"]
+        co, st = state["before2"]
+        results["right_click_restores"] = (not running()) and bool(np.array_equal(mesh_co(obj), co)) \
+            and obj.droplet.state == st
+        results["phases"].append("right-click checked")
         finish(True)
         return None
     raise RuntimeError(f"unknown phase {phase}")

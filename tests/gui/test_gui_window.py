@@ -117,9 +117,13 @@ def test_esc_restores_exactly(gui_run):
     assert r["max_abs_diff_after_esc"] == 0.0
 
 
+def test_right_click_cancels_and_restores(gui_run):
+    assert gui_run["results"]["right_click_restores"]
+
+
 def test_undo_after_a_step_and_no_stale_cache(gui_run):
     r = gui_run["results"]
-    assert r["undo_restores_state"] and r["step_after_undo_matches"]
+    assert r["key_step_ran"] and r["undo_restores_state"] and r["step_after_undo_matches"]
 
 
 def test_screenshot_of_viewport_and_panel_was_saved(gui_run):
