@@ -177,6 +177,10 @@ def main() -> int:
     summary["settings"]["resolution"] = list(args.resolution)
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=str))
     d = diagnostics
+    shape = f"{args.shape} {args.grid} x {args.grid}, degree {args.degree}, base radius {args.base_radius}"
+    print(f"case: {shape}, target volume {drop.physics.volume:.6g}, perturbed ({args.perturb}, amplitude "
+          f"{args.amplitude}), {args.contact_line} contact line, Young angle {args.young_angle} deg, "
+          f"gravity G = {args.gravity}, method {args.method}")
     print(f"droplet: {summary['message']} after {summary['steps']} steps ({relax_s:.2f} s in Blender)")
     print(f"  volume {d['volume']:.10g} (relative error {d['volume_rel_error']:.1e}), energy {d['energy']:.10g}")
     print(f"  apex height {d['apex_height']:.6f}, base radius {d['base_radius']['mean']:.6f}, contact angle "
@@ -192,6 +196,10 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    code = main()
-    if not bpy.app.background or "--" not in sys.argv:
-        sys.exit(code)
+    try:
+        code = main()
+    except RuntimeError as exc:  # an operator's report (bad value, damaged state): one clear line
+        print(f"relax_droplet.py: error: {str(exc).strip().removeprefix('Error: ')}", file=sys.stderr)
+        code = 2
+    if code:
+        sys.exit(code)  # also ends a `blender -b -P` run with this exit status
