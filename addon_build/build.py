@@ -64,7 +64,8 @@ def build_legacy(dist: Path) -> Path:
     version = staging.check_versions()
     tree = staging.stage(ROOT / "build" / "legacy", wheels=None)
     out = staging.zip_legacy(tree, dist / f"droplet-legacy-{version}.zip")
-    print(f"built {out.relative_to(ROOT)} (legacy add-on for Blender 3.4-4.1, {out.stat().st_size / 1e3:.0f} kB)")
+    size_kb = out.stat().st_size / 1e3
+    print(f"built {out.relative_to(ROOT)} (legacy add-on for Blender 3.4-4.1, {size_kb:.0f} kB)")
     return out
 
 

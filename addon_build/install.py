@@ -30,7 +30,8 @@ def install(zip_path: Path, profile: Path) -> None:
 
 
 def enable(profile: Path):
-    """In a fresh process: point Blender at ``profile``, import bpy, enable the extension, return its module."""
+    """In a fresh process: point Blender at ``profile``, import bpy, enable the extension; return its
+    module."""
     os.environ["BLENDER_USER_RESOURCES"] = str(profile)
     import bpy  # noqa: F401  (must come first: it puts Blender's modules on sys.path)
     import addon_utils

@@ -42,7 +42,8 @@ def check_versions(root: Path = ROOT) -> str:
     version = manifest_version(root / "blender_manifest.toml")
     legacy = bl_info_version(root / "addon_build" / "root_init.py")
     if version != legacy:
-        raise ValueError(f"version: blender_manifest.toml says {version} but bl_info says {legacy}; make them agree")
+        raise ValueError(f"version: blender_manifest.toml says {version} but bl_info says {legacy}; "
+                         "make them agree")
     return version
 
 

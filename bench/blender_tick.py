@@ -39,7 +39,8 @@ def _enable():
     if not zip_path.exists():
         raise SystemExit(f"{zip_path} missing: run `make extension` first")
     profile = Path(tempfile.mkdtemp(prefix="droplet_bench_profile_"))
-    subprocess.run([sys.executable, "-m", "addon_build.install", str(zip_path), str(profile)], cwd=ROOT, check=True,
+    subprocess.run([sys.executable, "-m", "addon_build.install", str(zip_path), str(profile)], cwd=ROOT,
+                   check=True,
                    capture_output=True)
     sys.path.insert(0, str(ROOT))
     from addon_build.install import enable
@@ -62,6 +63,7 @@ def main(argv: list[str]) -> int:
     pkg = addon.__name__
     display = sys.modules[f"{pkg}.droplet_addon.display"]
     store = sys.modules[f"{pkg}.droplet_addon.store"]
+    settings = sys.modules[f"{pkg}.droplet_addon.settings"]
     mesh_io = sys.modules[f"{pkg}.droplet_addon.mesh_io"]
 
     bpy.ops.wm.read_homefile(use_empty=True)
@@ -80,7 +82,7 @@ def main(argv: list[str]) -> int:
     bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.1, width=0.3)
     obj = bpy.context.active_object
     obj.droplet.tolerance, obj.droplet.max_steps = 1e-14, 100000
-    solver = store.make_solver(obj, store.with_settings(obj, store.load(obj)))
+    solver = settings.make_solver(obj, settings.with_settings(obj, store.load(obj)))
     display.show(obj, solver.state)  # warm the tessellator cache, as the first tick of a run does
     engine = sys.modules[f"{pkg}.engine.droplet"]
     cage = store.cage_of(obj)
@@ -107,7 +109,8 @@ def main(argv: list[str]) -> int:
     print()
     print("| measurement | q1 / median / q3 (ms) | goal |")
     print("|---|---|---|")
-    print(f"| tick, {args.grid} x {args.grid} grid ({n_vertices} mesh vertices): engine step + mesh and colour write "
+    print(f"| tick, {args.grid} x {args.grid} grid ({n_vertices} mesh vertices): engine step + mesh and "
+          "colour write "
           f"({len(ticks)} ticks) | {ms(_quartiles(ticks))} | median <= 10 |")
     print(f"| - engine step alone | {ms(_quartiles(steps))} | |")
     print(f"| - tessellation: points, normals, curvature (engine Tessellator.update) | "

@@ -28,8 +28,10 @@ def clear(obj) -> None:
     obj.shape_key_clear()
 
 
-def write(obj, frames: list[np.ndarray], names: list[str], frame_start: int = 1, frames_per_key: int = 5) -> None:
-    """Shape keys from vertex arrays (each (N, 3)), played from ``frame_start``, one key per ``frames_per_key``."""
+def write(obj, frames: list[np.ndarray], names: list[str], frame_start: int = 1,
+          frames_per_key: int = 5) -> None:
+    """Shape keys from vertex arrays (each (N, 3)), played from ``frame_start``, one key every
+    ``frames_per_key`` frames."""
     clear(obj)
     if not frames:
         return

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import importlib
 
-INSTALL_HINT = ("install scipy into Blender's Python, e.g. run blender --python-expr \"import subprocess, sys; "
+INSTALL_HINT = ("install scipy into Blender's Python, e.g. run blender --python-expr "
+                "\"import subprocess, sys; "
                 "subprocess.check_call([sys.executable, '-m', 'pip', 'install', 'scipy'])\" "
                 "(on Debian/Ubuntu: apt install python3-scipy)")
 

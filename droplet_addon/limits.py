@@ -30,7 +30,8 @@ _SLACK = 1e-6  # Blender float properties are single precision: 1e-14 comes back
 
 
 def check_range(name: str, value: float, bounds: tuple[float, float], unit: str = "") -> float:
-    """``value`` if it lies in ``bounds`` (to single precision), else InputError naming ``name`` and the range."""
+    """``value`` if it lies in ``bounds`` (to single precision), else InputError naming ``name`` and
+    the range."""
     lo, hi = bounds
     suffix = f" {unit}" if unit else ""
     lo_ok = lo - _SLACK * abs(lo)

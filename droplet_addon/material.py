@@ -18,7 +18,8 @@ def curvature_material() -> bpy.types.Material:
     if mat.node_tree is None:  # Blender < 5 makes node trees on request; 5.x always has one
         mat.use_nodes = True
     nodes, links = mat.node_tree.nodes, mat.node_tree.links
-    bsdf = next((n for n in nodes if n.type == "BSDF_PRINCIPLED"), None) or nodes.new("ShaderNodeBsdfPrincipled")
+    bsdf = next((n for n in nodes if n.type == "BSDF_PRINCIPLED"),
+                None) or nodes.new("ShaderNodeBsdfPrincipled")
     attr = nodes.new("ShaderNodeAttribute")
     attr.attribute_name = COLOR_ATTRIBUTE
     attr.location = (bsdf.location[0] - 300, bsdf.location[1])

@@ -72,11 +72,13 @@ def _attribute(mesh, name: str, kind: str):
 def write_surface(obj, smesh) -> None:
     """Vertices, raw curvature attributes and colours of the surface mesh (same topology)."""
     mesh = obj.data
-    if len(mesh.vertices) != len(smesh.vertices) or len(mesh.polygons) != len(smesh.quads) + len(smesh.triangles):
+    faces = len(smesh.quads) + len(smesh.triangles)
+    if len(mesh.vertices) != len(smesh.vertices) or len(mesh.polygons) != faces:
         build_surface(mesh, smesh)
     else:
         mesh.vertices.foreach_set("co", np.asarray(smesh.vertices, dtype=np.float32).ravel())
-    _attribute(mesh, MEAN_ATTRIBUTE, "FLOAT").data.foreach_set("value", np.asarray(smesh.mean, dtype=np.float32))
+    _attribute(mesh, MEAN_ATTRIBUTE, "FLOAT").data.foreach_set("value", np.asarray(smesh.mean,
+                                                                                   dtype=np.float32))
     _attribute(mesh, GAUSSIAN_ATTRIBUTE, "FLOAT").data.foreach_set(
         "value", np.asarray(smesh.gaussian, dtype=np.float32))
     recolor(obj, smesh.mean, smesh.gaussian, update=False)

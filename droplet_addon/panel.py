@@ -129,7 +129,8 @@ class DROPLET_PT_run(_NeedsDroplet, bpy.types.Panel):
         grid = box.grid_flow(columns=2, even_columns=True)
         rows = [("Steps", f"{s.steps if session is None else s.steps + session.stepper.steps}"),
                 ("Energy", f"{s.energy:.8g}"), ("Volume", f"{s.volume:.8g}"),
-                ("Volume error", f"{s.volume_rel_error:.1e}"), ("Contact angle", f"{s.contact_angle:.3f} deg"),
+                ("Volume error", f"{s.volume_rel_error:.1e}"), ("Contact angle",
+                                                                f"{s.contact_angle:.3f} deg"),
                 ("Apex height", f"{s.apex_height:.6g}")]
         for label, value in rows:
             grid.label(text=label)

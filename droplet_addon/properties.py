@@ -77,13 +77,14 @@ def create_properties() -> dict:
                             description=f"Data points per direction ({limits.GRID[0]} to {limits.GRID[1]}); "
                                         "a polar grid has this many rows and columns"),
         "degree": IntProperty(name="Degree", default=3, soft_min=limits.DEGREE[0], soft_max=limits.DEGREE[1],
-                              description="Degree of the lofted NURBS in both directions, 1 to 9 and below the "
-                                          "grid size (3 to 5 recommended)"),
+                              description="Degree of the lofted NURBS in both directions, 1 to 9 and "
+                                          "below the grid size (3 to 5 recommended)"),
         "size_by": EnumProperty(name="Size By", items=SIZE_ITEMS, default="HEMISPHERE",
                                 description="Which numbers fix the starting shape"),
         "base_radius": FloatProperty(name="Base Radius", default=1.0, soft_min=0.01, soft_max=100.0,
                                      subtype="DISTANCE", unit="LENGTH",
-                                     description="Radius of the wetted base (dome: half width of the square), > 0"),
+                                     description="Radius of the wetted base (dome: half width of the "
+                                                 "square), > 0"),
         "volume": FloatProperty(name="Volume", default=1.0, soft_min=1e-6, soft_max=1e6, unit="VOLUME",
                                 description="Liquid volume (> 0), kept exactly by the solver"),
         "contact_angle": FloatProperty(name="Contact Angle", default=math.radians(90.0), subtype="ANGLE",
@@ -121,8 +122,8 @@ def solver_properties() -> dict:
         "young_angle": FloatProperty(name="Young Angle", default=math.radians(90.0), subtype="ANGLE",
                                      soft_min=math.radians(limits.YOUNG_ANGLE_DEG[0]),
                                      soft_max=math.radians(limits.YOUNG_ANGLE_DEG[1]),
-                                     description="Equilibrium contact angle of the substrate, 1 to 179 degrees "
-                                                 "(what a free contact line settles at)"),
+                                     description="Equilibrium contact angle of the substrate, 1 to 179 "
+                                                 "degrees (what a free contact line settles at)"),
         "gravity": FloatProperty(name="Gravity", default=0.0, soft_min=limits.GRAVITY[0],
                                  soft_max=limits.GRAVITY[1],
                                  description="G = rho g / gamma in 1/length^2 (surface tension gamma = 1), "
@@ -166,21 +167,25 @@ class DropletSettings(bpy.types.PropertyGroup):
     token: StringProperty(name="Revision", options={"HIDDEN"},
                           description="Changes with every state write; caches compare it")
     state: StringProperty(name="State", options={"HIDDEN"},
-                          description="The engine's droplet state (JSON): data points, degree, lofting, physics")
+                          description="The engine's droplet state (JSON): data points, degree, lofting, "
+                                      "physics")
     start_state: StringProperty(name="Start", options={"HIDDEN"},
                                 description="The unperturbed state at creation (JSON), for Reset")
     history: StringProperty(name="History", options={"HIDDEN"},
                             description="Per-step records of all relaxations since creation or reset (JSON)")
     # display
-    resolution: IntProperty(name="Resolution", default=0, soft_min=limits.RESOLUTION[0], soft_max=limits.RESOLUTION[1],
+    resolution: IntProperty(name="Resolution", default=0, soft_min=limits.RESOLUTION[0],
+                            soft_max=limits.RESOLUTION[1],
                             description="Mesh samples per grid interval, 0 to 16 (0: automatic, about 96 per "
                                         "direction and at least 2)")
     curvature_kind: EnumProperty(name="Curvature", items=KIND_ITEMS, default="MEAN", update=_recolor,
                                  description="Which curvature the colours show")
     range_mode: EnumProperty(name="Range", items=RANGE_ITEMS, default="AUTO", update=_recolor,
                              description="Colour range: automatic or fixed")
-    range_low: FloatProperty(name="Low", default=0.9, update=_recolor, description="Fixed range: value shown blue")
-    range_high: FloatProperty(name="High", default=1.1, update=_recolor, description="Fixed range: value shown red")
+    range_low: FloatProperty(name="Low", default=0.9, update=_recolor,
+                             description="Fixed range: value shown blue")
+    range_high: FloatProperty(name="High", default=1.1, update=_recolor,
+                              description="Fixed range: value shown red")
     legend_low: FloatProperty(name="Legend Low", options={"HIDDEN"}, precision=6,
                               description="Value shown in full blue")
     legend_center: FloatProperty(name="Legend Mean", options={"HIDDEN"}, precision=6,
@@ -188,17 +193,20 @@ class DropletSettings(bpy.types.PropertyGroup):
     legend_high: FloatProperty(name="Legend High", options={"HIDDEN"}, precision=6,
                                description="Value shown in full red")
     legend_kind: StringProperty(name="Legend Kind", options={"HIDDEN"})
-    color_low: FloatVectorProperty(name="Low Colour", size=4, subtype="COLOR", min=0.0, max=1.0, options={"HIDDEN"})
+    color_low: FloatVectorProperty(name="Low Colour", size=4, subtype="COLOR", min=0.0, max=1.0,
+                                   options={"HIDDEN"})
     color_center: FloatVectorProperty(name="Mean Colour", size=4, subtype="COLOR", min=0.0, max=1.0,
                                       options={"HIDDEN"})
-    color_high: FloatVectorProperty(name="High Colour", size=4, subtype="COLOR", min=0.0, max=1.0, options={"HIDDEN"})
+    color_high: FloatVectorProperty(name="High Colour", size=4, subtype="COLOR", min=0.0, max=1.0,
+                                    options={"HIDDEN"})
     # latest statistics (written by the operators, shown in the Run panel)
     steps: IntProperty(name="Steps", options={"HIDDEN"}, description="Solver steps since creation or reset")
     energy: FloatProperty(name="Energy", options={"HIDDEN"}, precision=8)
     volume: FloatProperty(name="Volume", options={"HIDDEN"}, precision=8)
     target_volume: FloatProperty(name="Target Volume", options={"HIDDEN"}, precision=8)
     volume_rel_error: FloatProperty(name="Volume Error", options={"HIDDEN"})
-    contact_angle: FloatProperty(name="Contact Angle", options={"HIDDEN"}, description="Mean contact angle (degrees)")
+    contact_angle: FloatProperty(name="Contact Angle", options={"HIDDEN"},
+                                 description="Mean contact angle (degrees)")
     apex_height: FloatProperty(name="Apex Height", options={"HIDDEN"})
     converged: BoolProperty(name="Converged", options={"HIDDEN"})
     message: StringProperty(name="Message", options={"HIDDEN"})

@@ -11,17 +11,12 @@ Never keep bpy objects across those events: everything here looks objects up on 
 """
 from __future__ import annotations
 
-import json
-import math
 import uuid
 from dataclasses import dataclass
 
-import bpy
 
 from . import engine_link, limits
 from .limits import InputError
-
-_METHODS = {"DEFAULT": "default", "SEED": "seed"}
 
 
 @dataclass
@@ -150,92 +145,9 @@ def _same_lofting(tess, drop) -> bool:
     if lofter is None or tess.shape != drop.shape or tess.layout != drop.layout:
         return False
     import numpy as np
-    same = (np.array_equal(lofter.knots_u, drop.lofter.knots_u) and np.array_equal(lofter.knots_v, drop.lofter.knots_v)
+    same = (np.array_equal(lofter.knots_u, drop.lofter.knots_u) and np.array_equal(lofter.knots_v,
+                                                                                   drop.lofter.knots_v)
             and lofter.degree_u == drop.lofter.degree_u)
     if same:
         tess._lofter = drop.lofter
     return same
-
-
-# ----------------------------------------------------------------- settings -> engine
-def physics_changes(obj) -> dict:
-    """The solver-facing physics from the object's settings, checked (names and ranges in errors)."""
-    s = obj.droplet
-    young = limits.check_angle("young_angle", s.young_angle, limits.YOUNG_ANGLE_DEG)
-    gravity = limits.check_range("gravity", s.gravity, limits.GRAVITY, "(1/length^2)")
-    return {"contact_line": s.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
-
-
-def solver_options(obj) -> dict:
-    s = obj.droplet
-    return {"method": _METHODS[s.method],
-            "tol": float(limits.check_range("tolerance", s.tolerance, limits.TOLERANCE)),
-            "max_steps": int(limits.check_range("max_steps", s.max_steps, limits.MAX_STEPS))}
-
-
-def with_settings(obj, drop):
-    """``drop`` with the physics the object's settings ask for."""
-    return drop.with_physics(**physics_changes(obj))
-
-
-def make_solver(obj, drop):
-    """The engine stepper for ``drop`` with the object's solver settings; clear errors for the rest."""
-    eng = engine_link.droplet()
-    options = solver_options(obj)
-    method = options.pop("method")
-    try:
-        return eng.make_solver(drop, method, **options)
-    except (ImportError, NotImplementedError) as exc:
-        raise InputError(f"method: the {method!r} solver is not available in this engine yet ({exc}); "
-                         "use the Equilibrium method") from None
-
-
-def adopt_physics(obj, drop) -> None:
-    """Copy a droplet's physics into the object's settings (at creation)."""
-    s = obj.droplet
-    ph = drop.physics
-    s.contact_line = ph.contact_line.upper()
-    s.young_angle = math.radians(ph.young_angle)
-    s.gravity = ph.gravity
-
-
-# ----------------------------------------------------------------- history and statistics
-def history(obj) -> list[dict]:
-    text = obj.droplet.history
-    if not text:
-        return []
-    try:
-        rows = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"Droplet {obj.name!r}: its stored history is damaged ({exc})") from None
-    if not isinstance(rows, list):
-        raise InputError(f"Droplet {obj.name!r}: its stored history is damaged (not a list)")
-    return rows
-
-
-def append_history(obj, records) -> None:
-    """Append solver step records, numbering them on from the droplet's step count."""
-    rows = history(obj)
-    offset = obj.droplet.steps
-    for rec in records:
-        row = rec.as_dict() if hasattr(rec, "as_dict") else dict(rec)
-        row["step"] = offset + int(row["step"])
-        rows.append(row)
-    obj.droplet.history = json.dumps(rows)
-    obj.droplet.steps = offset + (int(records[-1].step) if records else 0)
-
-
-def record_stats(obj, diagnostics, converged: bool | None = None, message: str | None = None) -> None:
-    """Write the numbers the Run panel shows."""
-    s = obj.droplet
-    d = diagnostics
-    s.energy = d.energy
-    s.volume = d.volume
-    s.target_volume = d.target_volume
-    s.volume_rel_error = d.volume_rel_error
-    s.contact_angle = d.contact_angle_deg["mean"]
-    s.apex_height = d.apex_height
-    if converged is not None:
-        s.converged = converged
-    if message is not None:
-        s.message = message

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import sys
 import tempfile
 import time
@@ -52,7 +51,8 @@ def arguments(argv: list[str]) -> argparse.Namespace:
     p.add_argument("--tol", type=float, default=1e-7)
     p.add_argument("--curvature", choices=("mean", "gaussian", "k1", "k2"), default="mean")
     p.add_argument("--resolution", type=int, nargs=2, default=(960, 720), metavar=("W", "H"))
-    p.add_argument("--dev", action="store_true", help="use the repository's add-on and engine, not an installed one")
+    p.add_argument("--dev", action="store_true",
+                   help="use the repository's add-on and engine, not an installed one")
     return p.parse_args(argv)
 
 
@@ -72,7 +72,8 @@ def enable_addon(dev: bool) -> str:
     known = {mod.__name__ for mod in addon_utils.modules()}
     for name in MODULES:
         if name in known:
-            if addon_utils.enable(name, default_set=True) is not None and hasattr(bpy.types, "DROPLET_OT_create"):
+            if addon_utils.enable(name, default_set=True) is not None and hasattr(bpy.types,
+                                                                                  "DROPLET_OT_create"):
                 return name
     raise SystemExit("relax_droplet.py: the droplet add-on is not installed in this Blender profile. Install "
                      "dist/droplet-*.zip (Blender 4.2+) or dist/droplet-legacy-*.zip (3.4-4.1), point "
@@ -130,7 +131,8 @@ def main() -> int:
     args = arguments(script_arguments())
     bpy.ops.wm.read_homefile(use_empty=True)
     package = enable_addon(args.dev)
-    engine = sys.modules.get(f"{package}.engine.droplet") or __import__(f"{package}.engine.droplet", fromlist=["x"])
+    engine = sys.modules.get(f"{package}.engine.droplet") or __import__(f"{package}.engine.droplet",
+                                                                        fromlist=["x"])
     out = args.out.resolve()
     out.mkdir(parents=True, exist_ok=True)
     build_scene(args)
@@ -144,7 +146,8 @@ def main() -> int:
     obj = bpy.context.active_object
     obj.droplet.curvature_kind = args.curvature.upper()
     if args.perturb != "none":
-        bpy.ops.droplet.perturb(kind=args.perturb.upper(), amplitude=args.amplitude, width=args.width, seed=args.seed)
+        bpy.ops.droplet.perturb(kind=args.perturb.upper(), amplitude=args.amplitude, width=args.width,
+                                seed=args.seed)
     start_energy = obj.droplet.energy
     t0 = time.perf_counter()
     bpy.ops.droplet.relax(method=args.method.upper(), contact_line=args.contact_line.upper(),
@@ -182,11 +185,13 @@ def main() -> int:
           f"{args.amplitude}), {args.contact_line} contact line, Young angle {args.young_angle} deg, "
           f"gravity G = {args.gravity}, method {args.method}")
     print(f"droplet: {summary['message']} after {summary['steps']} steps ({relax_s:.2f} s in Blender)")
-    print(f"  volume {d['volume']:.10g} (relative error {d['volume_rel_error']:.1e}), energy {d['energy']:.10g}")
+    print(f"  volume {d['volume']:.10g} (relative error {d['volume_rel_error']:.1e}), "
+          f"energy {d['energy']:.10g}")
     print(f"  apex height {d['apex_height']:.6f}, base radius {d['base_radius']['mean']:.6f}, contact angle "
           f"{d['contact_angle_deg']['mean']:.4f} deg (min {d['contact_angle_deg']['min']:.4f}, "
           f"max {d['contact_angle_deg']['max']:.4f})")
-    print(f"  mean curvature {d['mean_curvature']['mean']:.6f} (cv {d['mean_curvature']['cv']:.2e}); colours: "
+    print(f"  mean curvature {d['mean_curvature']['mean']:.6f} (cv {d['mean_curvature']['cv']:.2e}); "
+          "colours: "
           f"{summary['legend']['kind']} curvature {summary['legend']['low']:.4g} (blue) .. "
           f"{summary['legend']['high']:.4g} (red)")
     for label, path in (("scene", blend), ("picture", png), ("summary", out / "summary.json"),

@@ -62,8 +62,11 @@ def test_auto_legend_spans_the_2nd_to_98th_percentile_around_the_mean():
     s = np.sort(v)
     # numpy's default percentile: linear between order statistics at rank p/100 (n - 1)
     rank_lo, rank_hi = 0.02 * 500, 0.98 * 500
-    assert legend.low == pytest.approx(s[int(rank_lo)] + (rank_lo % 1) * (s[int(rank_lo) + 1] - s[int(rank_lo)]))
-    assert legend.high == pytest.approx(s[int(rank_hi)] + (rank_hi % 1) * (s[int(rank_hi) + 1] - s[int(rank_hi)]))
+    def at(rank):
+        k = int(rank)
+        return s[k] + (rank % 1) * (s[k + 1] - s[k])
+    assert legend.low == pytest.approx(at(rank_lo))
+    assert legend.high == pytest.approx(at(rank_hi))
     assert legend.center == pytest.approx(v.mean(), rel=1e-15)
     assert legend.low < v.mean() < legend.high < 1.1
     np.testing.assert_allclose(colors[:3], legend.colors[[2, 0, 2]], atol=1e-7)  # spikes saturate

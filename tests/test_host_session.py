@@ -28,7 +28,8 @@ class FakeStepper:
         self.state = self.steps
         if self.steps >= self.total:
             self.done, self.message = True, "converged"
-        return {"step": self.steps, "energy": 1.0 / self.steps, "volume_rel_error": 0.0, "contact_angle_deg": 90.0}
+        return {"step": self.steps, "energy": 1.0 / self.steps, "volume_rel_error": 0.0,
+                "contact_angle_deg": 90.0}
 
 
 def session(cost, total, display=0.0, budget=0.030, max_steps=100):
@@ -114,7 +115,8 @@ def test_session_reproduces_a_plain_run_bit_for_bit():
 
 
 def test_status_text_shows_step_energy_volume_error_and_angle():
-    text = status_text({"energy": 6.2831853, "volume_rel_error": 2e-16, "contact_angle_deg": 90.0001}, 12, 500)
+    text = status_text({"energy": 6.2831853, "volume_rel_error": 2e-16, "contact_angle_deg": 90.0001}, 12,
+                       500)
     assert "step 12/500" in text and "E 6.2831853" in text and "2.0e-16" in text and "90.000" in text
     assert "Esc" in text
     assert "converged" in status_text({"energy": 1, "volume_rel_error": 0, "contact_angle_deg": 1}, 3, 9,

@@ -65,7 +65,7 @@ def shoot():
     subprocess.run(["xdotool", "mousemove", "5", "5"], check=True)  # no hover highlights
     with bpy.context.temp_override(window=window, screen=window.screen, area=area, region=region):
         bpy.ops.screen.screenshot(filepath=OUT)
-    print("SCREENSHOT", OUT, "area", area.x, area.y, area.width, area.height, "window", window.width, window.height)
+    print("SCREENSHOT", OUT, "area", area.x, area.y, area.width, area.height)
     bpy.ops.wm.quit_blender()
 
 

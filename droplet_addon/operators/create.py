@@ -5,7 +5,7 @@ import uuid
 
 import bpy
 
-from .. import display, engine_link, limits, material, mesh_io, store
+from .. import display, engine_link, limits, material, mesh_io, records, settings, store
 from ..limits import InputError
 from ..properties import add_properties, create_properties
 from .common import USER_ERRORS, fail, set_poll_message
@@ -17,7 +17,8 @@ def build_droplet(op):
     grid = int(limits.check_range("grid", op.grid, limits.GRID))
     degree = int(limits.check_range("degree", op.degree, limits.DEGREE))
     if degree > grid - 1:
-        raise InputError(f"degree must be at most grid - 1 = {grid - 1} for a {grid} x {grid} grid, got {degree}")
+        raise InputError(f"degree must be at most grid - 1 = {grid - 1} for a {grid} x {grid} grid, "
+                         f"got {degree}")
     radius = limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)")
     if op.shape == "DOME":
         if op.size_by == "ANGLE":
@@ -30,7 +31,8 @@ def build_droplet(op):
     if op.size_by == "VOLUME":
         kwargs["volume"] = limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
     elif op.size_by == "ANGLE":
-        kwargs["contact_angle"] = limits.check_angle("contact_angle", op.contact_angle, limits.CONTACT_ANGLE_DEG)
+        kwargs["contact_angle"] = limits.check_angle("contact_angle", op.contact_angle,
+                                                     limits.CONTACT_ANGLE_DEG)
     else:
         kwargs["contact_angle"] = 90.0
     return eng.spherical_cap(grid=grid, degree=degree, **kwargs)
@@ -53,12 +55,12 @@ def new_droplet_objects(context, drop, name: str = "Droplet"):
     s = obj.droplet
     s.role, s.uid, s.partner = "SURFACE", uuid.uuid4().hex, cage
     cage.droplet.role, cage.droplet.uid, cage.droplet.partner = "CAGE", s.uid, obj
-    store.adopt_physics(obj, drop)
+    settings.adopt_physics(obj, drop)
     store.save(obj, drop)
     s.start_state = s.state
     mesh_io.build_cage(cage.data, eng.control_grid(drop))
     display.show(obj, drop)
-    store.record_stats(obj, eng.diagnose(drop), converged=False, message="created")
+    records.record_stats(obj, eng.diagnose(drop), converged=False, message="created")
     return obj
 
 
@@ -88,7 +90,8 @@ class DROPLET_OT_create(bpy.types.Operator):
         display.use_attribute_colors(context)
         m, n = drop.shape
         self.report({"INFO"}, f"Created {obj.name!r}: {drop.layout} {m} x {n} grid, degree {drop.degree}, "
-                              f"volume {drop.physics.volume:.6g}, contact angle {obj.droplet.contact_angle:.2f} deg")
+                              f"volume {drop.physics.volume:.6g}, "
+                              f"contact angle {obj.droplet.contact_angle:.2f} deg")
         return {"FINISHED"}
 
     def draw(self, context):

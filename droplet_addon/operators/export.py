@@ -8,7 +8,7 @@ import bpy
 from bpy.props import StringProperty
 from bpy_extras.io_utils import ExportHelper
 
-from .. import engine_link, store
+from .. import engine_link, records, store
 from ..limits import InputError
 from .common import USER_ERRORS, fail, poll_droplet, set_poll_message
 
@@ -41,7 +41,7 @@ class DROPLET_OT_export_history(bpy.types.Operator, ExportHelper):
     def execute(self, context):
         obj = store.active_droplet(context)
         try:
-            rows = store.history(obj)
+            rows = records.history(obj)
             path = _write(self.filepath, engine_link.host().history_csv(rows))
         except (*USER_ERRORS, OSError) as exc:
             return fail(self, exc)

@@ -1,10 +1,11 @@
-"""droplet.perturb: move data points along the normals (random, bump, selected) or take hand edits; re-loft."""
+"""droplet.perturb: move data points along the normals (random, bump, selected) or take hand edits;
+then re-loft."""
 from __future__ import annotations
 
 import bpy
 import numpy as np
 
-from .. import bake, display, engine_link, limits, mesh_io, store
+from .. import bake, display, engine_link, limits, mesh_io, records, store
 from ..limits import InputError
 from ..properties import add_properties, perturb_properties
 from .common import USER_ERRORS, fail, poll_droplet
@@ -15,7 +16,8 @@ def selected_grid_indices(drop, cage) -> np.ndarray:
     grid = engine_link.droplet().control_grid(drop)
     chosen = mesh_io.cage_selection(cage)
     if len(cage.data.vertices) != len(grid.vertices):
-        raise InputError(f"the control grid {cage.name!r} no longer matches its droplet (vertices were added or "
+        raise InputError(f"the control grid {cage.name!r} no longer matches its droplet (vertices were "
+                         "added or "
                          "deleted); undo that, or Reset")
     if chosen.size == 0:
         raise InputError("kind 'Selected Points': select control-grid vertices first (Tab into Edit Mode "
@@ -68,7 +70,7 @@ class DROPLET_OT_perturb(bpy.types.Operator):
             bake.clear(obj)
             store.save(obj, drop)
             display.show(obj, drop)
-            store.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False,
+            records.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False,
                                message=f"perturbed ({self.kind.lower()})")
         except USER_ERRORS as exc:
             return fail(self, exc)

@@ -12,22 +12,22 @@ from __future__ import annotations
 import bpy
 from bpy.props import FloatProperty
 
-from .. import bake, display, engine_link, running, snapshot, store
+from .. import bake, display, engine_link, records, running, settings, snapshot, store
 from ..properties import add_properties, solver_properties
 from .common import USER_ERRORS, SolverProperties, fail, poll_droplet
 
 TIMER_INTERVAL_S = 1.0 / 60.0
 
 
-def commit(obj, solver, records) -> None:
-    """Store the solver's final state, its history and its statistics on the object."""
+def commit(obj, solver, steps_taken) -> None:
+    """Store the solver's final state, the step records of this run and the statistics on the object."""
     store.save(obj, solver.state)
-    store.append_history(obj, records)
-    store.record_stats(obj, solver.diagnostics, converged=solver.converged, message=solver.message)
+    records.append_history(obj, steps_taken)
+    records.record_stats(obj, solver.diagnostics, converged=solver.converged, message=solver.message)
 
 
 def solver_for(obj):
-    return store.make_solver(obj, store.with_settings(obj, store.load(obj)))
+    return settings.make_solver(obj, settings.with_settings(obj, store.load(obj)))
 
 
 class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):

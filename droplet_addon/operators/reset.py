@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import bpy
 
-from .. import bake, display, engine_link, store
+from .. import bake, display, engine_link, records, store
 from .common import USER_ERRORS, fail, poll_droplet, set_poll_message
 
 
@@ -31,7 +31,8 @@ class DROPLET_OT_reset(bpy.types.Operator):
             obj.droplet.history = ""
             obj.droplet.steps = 0
             display.show(obj, drop)
-            store.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False, message="reset to start")
+            records.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False,
+                                 message="reset to start")
         except USER_ERRORS as exc:
             return fail(self, exc)
         return {"FINISHED"}

@@ -52,8 +52,10 @@ class DROPLET_OT_bake(SolverProperties, bpy.types.Operator):
         except USER_ERRORS as exc:
             return fail(self, exc)
         last = start + self.frames_per_key * (len(frames) - 1)
-        context.scene.frame_end = max(context.scene.frame_end, last) if last > start else context.scene.frame_end
-        self.report({"INFO"}, f"Baked {len(frames)} shape keys of {solver.steps} steps on frames {start}-{last} "
+        context.scene.frame_end = max(context.scene.frame_end,
+                                      last) if last > start else context.scene.frame_end
+        self.report({"INFO"},
+                    f"Baked {len(frames)} shape keys of {solver.steps} steps on frames {start}-{last} "
                               f"({solver.message})")
         return {"FINISHED"}
 

@@ -9,5 +9,6 @@ from .colormap import (COLOR_KINDS, ColorLegend, curvature_colors, diverging_rgb
 from .history import HISTORY_FIELDS, history_csv
 from .session import RelaxSession, TickBudget, TickReport, status_text
 
-__all__ = ["COLOR_KINDS", "ColorLegend", "curvature_colors", "diverging_rgba", "legend_for", "principal_curvatures",
+__all__ = ["COLOR_KINDS", "ColorLegend", "curvature_colors", "diverging_rgba", "legend_for",
+           "principal_curvatures",
            "HISTORY_FIELDS", "history_csv", "RelaxSession", "TickBudget", "TickReport", "status_text"]

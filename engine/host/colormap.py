@@ -9,8 +9,8 @@ Blender's FLOAT_COLOR attributes store), with alpha 1.
 
 Range: "auto" spans the field's 2nd to 98th percentile (a few spikes, typically at the contact
 line of a perturbed droplet, would otherwise wash the rest of the surface out to white), "fixed"
-the given (low, high); values outside the range saturate. A field that is constant (a perfect sphere's mean curvature)
-gets the neutral colour everywhere instead of amplified rounding noise.
+the given (low, high); values outside the range saturate. A field that is constant (a perfect
+sphere's mean curvature) gets the neutral colour everywhere instead of amplified rounding noise.
 """
 from __future__ import annotations
 

@@ -21,5 +21,6 @@ def history_csv(records: Iterable[dict]) -> str:
         missing = [name for name in HISTORY_FIELDS if name not in record]
         if missing:
             raise ValueError(f"history: record lacks {', '.join(missing)}")
-        writer.writerow({k: repr(record[k]) if isinstance(record[k], float) else record[k] for k in HISTORY_FIELDS})
+        writer.writerow({k: repr(record[k]) if isinstance(record[k],
+                                                          float) else record[k] for k in HISTORY_FIELDS})
     return out.getvalue()

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from addon_helpers import activate, cage, create, points, vertices
+from addon_helpers import activate, cage, create, vertices
 
 pytestmark = pytest.mark.bpy
 
@@ -49,7 +49,8 @@ def test_operators_without_an_active_object_say_so(bpy):
     ({"base_radius": -1.0}, r"base_radius must lie in \[1e-06, 1e\+06\]"),
     ({"base_radius": float("nan")}, r"base_radius must lie in"),
     ({"size_by": "VOLUME", "volume": 0.0}, r"volume must lie in"),
-    ({"size_by": "ANGLE", "contact_angle": math.radians(185.0)}, r"contact_angle must lie in \[1, 179\] degrees"),
+    ({"size_by": "ANGLE", "contact_angle": math.radians(185.0)},
+     r"contact_angle must lie in \[1, 179\] degrees"),
     ({"shape": "DOME", "size_by": "ANGLE"}, r"size_by: a quartic dome is sized by"),
 ])
 def test_create_rejects_out_of_range_values_by_name(bpy, kwargs, message):

@@ -49,8 +49,10 @@ def test_automatic_legend_is_the_range_of_the_shown_curvature(bpy, kind):
     assert s.legend_center == pytest.approx(values.mean(), rel=1e-5, abs=1e-6)
     assert s.legend_low < s.legend_center < s.legend_high
     c = colors(obj.data)
-    np.testing.assert_allclose(c[values <= lo], np.broadcast_to(s.color_low, c[values <= lo].shape), atol=2e-3)
-    np.testing.assert_allclose(c[values >= hi], np.broadcast_to(s.color_high, c[values >= hi].shape), atol=2e-3)
+    np.testing.assert_allclose(c[values <= lo], np.broadcast_to(s.color_low, c[values <= lo].shape),
+                               atol=2e-3)
+    np.testing.assert_allclose(c[values >= hi], np.broadcast_to(s.color_high, c[values >= hi].shape),
+                               atol=2e-3)
     assert abs(np.mean((values > lo) & (values < hi)) - 0.96) < 0.01
     assert s.color_low[2] > s.color_low[0] and s.color_high[0] > s.color_high[2]
     # ordering: a vertex with a larger value is never bluer in the warm half

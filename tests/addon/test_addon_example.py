@@ -20,9 +20,9 @@ pytestmark = pytest.mark.bpy
 def example_run(profile, tmp_path_factory):
     out = tmp_path_factory.mktemp("example")
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(profile))
-    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "relax_droplet.py"), "--out", str(out),
-                           "--grid", "20", "--resolution", "320", "240"], env=env, capture_output=True, text=True,
-                          timeout=600, cwd=str(out))
+    command = [sys.executable, str(ROOT / "examples" / "relax_droplet.py"), "--out", str(out),
+               "--grid", "20", "--resolution", "320", "240"]
+    proc = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600, cwd=str(out))
     return proc, out
 
 
@@ -74,7 +74,8 @@ def test_the_saved_scene_reopens_and_relaxes_further(example_run, bpy):
 
 def test_bad_arguments_give_one_line_and_exit_2(profile, tmp_path):
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(profile))
-    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "relax_droplet.py"), "--out", str(tmp_path),
+    proc = subprocess.run([sys.executable, str(ROOT / "examples" / "relax_droplet.py"), "--out",
+                           str(tmp_path),
                            "--young-angle", "500"], env=env, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 2
     assert "relax_droplet.py: error: young_angle must lie in [1, 179] degrees, got 500 degrees" in proc.stderr

@@ -90,7 +90,8 @@ def test_cap_by_contact_angle_is_a_sphere_piece(bpy, angle):
     v = vertices(obj)
     np.testing.assert_allclose(np.linalg.norm(v - center, axis=1), R, rtol=2e-5)
     assert v[:, 2].max() == pytest.approx(cap_height(0.5, angle), rel=1e-5)
-    assert json.loads(obj.droplet.state)["physics"]["volume"] == pytest.approx(cap_volume(0.5, angle), rel=1e-10)
+    assert json.loads(obj.droplet.state)["physics"]["volume"] == pytest.approx(cap_volume(0.5, angle),
+                                                                               rel=1e-10)
     assert obj.droplet.contact_angle == pytest.approx(angle, abs=0.05)
     if angle > 90:  # overhangs its base
         assert np.hypot(v[:, 0], v[:, 1]).max() == pytest.approx(R, rel=1e-4)

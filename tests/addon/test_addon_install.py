@@ -3,6 +3,7 @@ legacy zip, and a fresh Blender process that loads the engine with the *bundled*
 from __future__ import annotations
 
 import ast
+import importlib
 import subprocess
 import sys
 import tomllib
@@ -30,7 +31,8 @@ def test_manifest_follows_blenders_rules():
     wheels = MANIFEST["wheels"]
     assert not any("numpy" in w for w in wheels)
     for tag in ("manylinux", "win_amd64", "macosx_12_0_arm64", "macosx_10_13_x86_64"):
-        assert {py for w in wheels if tag in w for py in ("cp311", "cp313") if f"-{py}-" in w} == {"cp311", "cp313"}
+        assert {py for w in wheels if tag in w for py in ("cp311", "cp313") if f"-{py}-" in w} == {"cp311",
+                                                                                                   "cp313"}
 
 
 @pytest.mark.parametrize("platform", sorted(PLATFORM_TAGS))
@@ -80,7 +82,8 @@ def test_a_fresh_process_uses_the_bundled_scipy(profile):
     ) % (str(ROOT), str(profile))
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd="/")
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    lines = dict(line.split(" ", 1) for line in proc.stdout.splitlines() if line.startswith(("SCIPY", "ENGINE")))
+    lines = dict(line.split(" ", 1) for line in proc.stdout.splitlines() if line.startswith(("SCIPY",
+                                                                                             "ENGINE")))
     version, where = lines["SCIPY"].split(" ", 1)
     assert version == "1.15.3"
     assert where.startswith(str(profile / "extensions" / ".local")), where
@@ -94,16 +97,17 @@ def test_every_operator_and_panel_is_registered(bpy):
         assert "REGISTER" in getattr(bpy.types, f"DROPLET_OT_{name}").bl_options
     undoable = ("create", "perturb", "relax", "step", "reset", "bake", "bake_clear")
     assert all("UNDO" in getattr(bpy.types, f"DROPLET_OT_{n}").bl_options for n in undoable)
-    labels = [getattr(bpy.types, f"DROPLET_PT_{n}") for n in ("create", "perturb", "physics", "run", "display",
+    labels = [getattr(bpy.types, f"DROPLET_PT_{n}") for n in ("create", "perturb", "physics", "run",
+                                                              "display",
                                                                "export")]
     assert [p.bl_label for p in labels] == ["Create", "Perturb", "Physics", "Run", "Display", "Export"]
-    assert {(p.bl_space_type, p.bl_region_type, p.bl_category) for p in labels} == {("VIEW_3D", "UI", "Droplet")}
+    assert {(p.bl_space_type, p.bl_region_type, p.bl_category) for p in labels} == {("VIEW_3D", "UI",
+                                                                                     "Droplet")}
 
 
 def test_addon_limits_mirror_the_engine(addon):
-    eng = sys.modules[f"{addon.__name__}.engine.droplet"] if f"{addon.__name__}.engine.droplet" in sys.modules \
-        else __import__(f"{addon.__name__}.engine.droplet", fromlist=["x"])
-    limits = __import__(f"{addon.__name__}.droplet_addon.limits", fromlist=["x"])
+    eng = importlib.import_module(f"{addon.__name__}.engine.droplet")
+    limits = importlib.import_module(f"{addon.__name__}.droplet_addon.limits")
     assert limits.GRID == eng.GRID_RANGE
     assert limits.YOUNG_ANGLE_DEG == eng.YOUNG_ANGLE_RANGE
     assert limits.GRAVITY == eng.GRAVITY_RANGE

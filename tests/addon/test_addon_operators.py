@@ -220,7 +220,7 @@ def test_export_history_csv(bpy, tmp_path):
 
 
 def test_export_nurbs_json_describes_the_surface(bpy, tmp_path):
-    obj = create(bpy, grid=12, degree=4)
+    create(bpy, grid=12, degree=4)
     path = tmp_path / "nurbs.json"
     assert bpy.ops.droplet.export_nurbs(filepath=str(path)) == {"FINISHED"}
     doc = json.loads(path.read_text())

@@ -9,7 +9,6 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import tomllib
 from pathlib import Path
 
@@ -54,7 +53,8 @@ def gui_run(tmp_path_factory):
         raise RuntimeError(f"{', '.join(missing)} missing: `make test` installs them with apt-get "
                            "(blender xvfb xdotool python3-scipy)")
     work = tmp_path_factory.mktemp("gui")
-    env = dict(os.environ, BLENDER_USER_RESOURCES=str(work / "profile"), DROPLET_GUI_OUT=str(work / "results.json"),
+    env = dict(os.environ, BLENDER_USER_RESOURCES=str(work / "profile"),
+               DROPLET_GUI_OUT=str(work / "results.json"),
                DROPLET_GUI_SHOT=str(work / "viewport_and_panel.png"))
     for key in ("BLENDER_USER_CONFIG", "BLENDER_USER_SCRIPTS", "PYTHONPATH", "VIRTUAL_ENV"):
         env.pop(key, None)
@@ -63,12 +63,14 @@ def gui_run(tmp_path_factory):
                                 else f"droplet-legacy-{VERSION}.zip")
     if not zip_path.exists():
         raise RuntimeError(f"{zip_path} missing: run `make extension`")
-    install = subprocess.run(["blender", "-b", "--factory-startup", "--python-expr", INSTALL, "--", str(zip_path)],
+    install = subprocess.run(["blender", "-b", "--factory-startup", "--python-expr", INSTALL, "--",
+                              str(zip_path)],
                              env=env, capture_output=True, text=True, timeout=300)
     assert "INSTALLED" in install.stdout, install.stdout + install.stderr
     log_path = work / "blender.log"
     with log_path.open("w") as log:
-        proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", "blender", "--python", str(DRIVER)],
+        proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", "blender", "--python",
+                               str(DRIVER)],
                               env=env, stdout=log, stderr=subprocess.STDOUT, timeout=600)
     text = log_path.read_text(errors="replace")
     results = json.loads((work / "results.json").read_text()) if (work / "results.json").exists() else {}

@@ -1,0 +1,55 @@
+"""The object's solver settings, checked and turned into engine physics and a solver.
+
+Each droplet object carries its own method, contact line, Young angle, gravity, tolerance and
+step limit (``Object.droplet``); operators read them here, with the range checks that name the
+parameter, and adopt a new droplet's physics into them at creation.
+"""
+from __future__ import annotations
+
+import math
+
+from . import engine_link, limits
+from .limits import InputError
+
+_METHODS = {"DEFAULT": "default", "SEED": "seed"}
+
+
+def physics_changes(obj) -> dict:
+    """The solver-facing physics from the object's settings, checked (names and ranges in errors)."""
+    s = obj.droplet
+    young = limits.check_angle("young_angle", s.young_angle, limits.YOUNG_ANGLE_DEG)
+    gravity = limits.check_range("gravity", s.gravity, limits.GRAVITY, "(1/length^2)")
+    return {"contact_line": s.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
+
+
+def solver_options(obj) -> dict:
+    s = obj.droplet
+    return {"method": _METHODS[s.method],
+            "tol": float(limits.check_range("tolerance", s.tolerance, limits.TOLERANCE)),
+            "max_steps": int(limits.check_range("max_steps", s.max_steps, limits.MAX_STEPS))}
+
+
+def with_settings(obj, drop):
+    """``drop`` with the physics the object's settings ask for."""
+    return drop.with_physics(**physics_changes(obj))
+
+
+def make_solver(obj, drop):
+    """The engine stepper for ``drop`` with the object's solver settings; clear errors for the rest."""
+    eng = engine_link.droplet()
+    options = solver_options(obj)
+    method = options.pop("method")
+    try:
+        return eng.make_solver(drop, method, **options)
+    except (ImportError, NotImplementedError) as exc:
+        raise InputError(f"method: the {method!r} solver is not available in this engine yet ({exc}); "
+                         "use the Equilibrium method") from None
+
+
+def adopt_physics(obj, drop) -> None:
+    """Copy a droplet's physics into the object's settings (at creation)."""
+    s = obj.droplet
+    ph = drop.physics
+    s.contact_line = ph.contact_line.upper()
+    s.young_angle = math.radians(ph.young_angle)
+    s.gravity = ph.gravity
