@@ -132,3 +132,20 @@ def test_screenshot_of_viewport_and_panel_was_saved(gui_run):
     shot = Path(gui_run["results"]["screenshot"])
     assert shot.exists() and shot.stat().st_size > 10_000
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_example_runs_under_the_blender_binary(gui_run, tmp_path):
+    """`blender -b -P examples/relax_droplet.py -- ...` with the add-on the window test installed."""
+    env = dict(os.environ, BLENDER_USER_RESOURCES=str(gui_run["work"] / "profile"))
+    for key in ("PYTHONPATH", "VIRTUAL_ENV"):
+        env.pop(key, None)
+    command = ["blender", "-b", "-P", str(ROOT / "examples" / "relax_droplet.py"), "--",
+               "--out", str(tmp_path), "--grid", "16", "--resolution", "320", "240"]
+    proc = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "Traceback" not in proc.stdout + proc.stderr
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["converged"] and abs(summary["diagnostics"]["volume_rel_error"]) < 1e-9
+    assert summary["blender"].startswith(".".join(map(str, gui_run["blender"])))
+    for name in ("droplet.blend", "droplet.png", "history.csv"):
+        assert (tmp_path / name).stat().st_size > 0
