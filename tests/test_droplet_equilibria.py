@@ -94,3 +94,14 @@ def test_patterned_substrate_young_angle_field():
     d = solver.diagnostics
     assert_rel(d.base_radius["mean"], a_ref, 1e-4)
     assert_line(d.contact_angle_deg, theta, 0.05)
+
+
+@pytest.mark.parametrize("degree", [2, 4, 5])
+def test_other_degrees_reach_the_same_cap(degree):
+    """Even degrees put the periodic knots half-way between the azimuth parameters: same answer."""
+    ref = free_cap_minimiser(1.0, 60.0)
+    solver = relaxed(spherical_cap(24, degree, volume=1.0, contact_line="free", young_angle=60.0))
+    d = solver.diagnostics
+    assert_rel(d.base_radius["mean"], ref["a"], 1e-4)
+    assert_rel(d.apex_height, ref["h"], 1e-4)
+    assert_line(d.contact_angle_deg, 60.0, 0.05)

@@ -44,3 +44,10 @@ def test_gaussian_driver_runs_and_seed_refuses_a_free_line():
         make_solver(spherical_cap(12, contact_line="free"), "seed")
     with pytest.raises(ValueError, match="driver"):
         make_solver(half_spheroid(), "seed", driver="laplace")
+
+
+def test_seed_method_runs_on_an_even_degree():
+    drop = spherical_cap(12, 4, base_radius=1.0)
+    solver = make_solver(drop.with_points(drop.points * np.array([1.0, 1.0, 1.5 / np.pi])).with_physics(volume=1.0),
+                         "seed", max_steps=30).run()
+    assert solver.steps == 30 and abs(solver.history[-1].volume_rel_error) < 1e-9

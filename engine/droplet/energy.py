@@ -131,7 +131,7 @@ class EnergyModel:
         if self.layout == "polar":  # the contact row u = 1 at the data azimuths, for per-step angles
             end = np.array([lofter.knots_u[-1]])
             self._line_u = basis_matrices(p, lofter.knots_u, end, 1)[:, 0]  # (2, nu)
-            self._line_v = basis_matrices(p, lofter.knots_v, lofter.params_v, 1, fold=fold_v)  # (2, n, nv)
+            self._line_v = basis_matrices(p, lofter.knots_v, lofter.sites[1], 1, fold=fold_v)  # (2, n, nv)
 
     def contact_angles(self, P: np.ndarray) -> np.ndarray:
         """Contact angles (radians) at the contact-line data points of a polar grid, from P directly."""

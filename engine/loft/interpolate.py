@@ -121,6 +121,18 @@ class Lofter:
         return self.params_u.size, self.params_v.size
 
     @property
+    def sites(self) -> tuple[np.ndarray, np.ndarray]:
+        """The parameters as points of the knot domains (a periodic direction's taken modulo its
+        period: with even degrees its domain starts half-way between the first two parameters)."""
+        def wrap(t, knots, degree, periodic):
+            if not periodic:
+                return t
+            lo, hi = knots[degree], knots[knots.size - degree - 1]
+            return lo + np.mod(t - lo, hi - lo)
+        return (wrap(self.params_u, self.knots_u, self.degree_u, self.periodic_u),
+                wrap(self.params_v, self.knots_v, self.degree_v, self.periodic_v))
+
+    @property
     def condition(self) -> float:
         """Condition estimate of the whole tensor system: the product of both directions'."""
         return self.collocation_u.condition * self.collocation_v.condition

@@ -51,7 +51,7 @@ class SeedSolver(Stepper):
         self.patience = int(patience)
         self.model = EnergyModel(droplet)
         lofter = droplet.lofter
-        u, v = droplet.params
+        u, v = lofter.sites
         self._Bu = basis_matrices(droplet.degree, lofter.knots_u, u, 2)
         self._Bv = basis_matrices(droplet.degree, lofter.knots_v, v, 2,
                                   fold=droplet.shape[1] if lofter.periodic_v else None)
