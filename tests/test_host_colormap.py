@@ -74,6 +74,13 @@ def test_auto_legend_spans_the_2nd_to_98th_percentile_around_the_mean():
     assert inside.mean() == pytest.approx(0.96, abs=0.01)
 
 
+def test_auto_range_is_at_least_a_thousandth_of_the_mean_each_side():
+    v = 2.0 + 1e-6 * np.sin(np.linspace(0, 20, 400))   # a relaxed droplet's ripple
+    colors, legend = curvature_colors(v)
+    assert legend.low == pytest.approx(v.mean() - 2e-3) and legend.high == pytest.approx(v.mean() + 2e-3)
+    np.testing.assert_allclose(colors, np.broadcast_to(legend.colors[1], colors.shape), atol=2e-3)
+
+
 def test_fixed_range_saturates_outside():
     colors, legend = curvature_colors(np.array([-5.0, 0.5, 7.0]), "gaussian", "fixed", (0.0, 1.0))
     assert (legend.low, legend.high) == (0.0, 1.0)

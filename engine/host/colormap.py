@@ -8,8 +8,10 @@ neutral colour even when the range is lopsided. Colours are returned in linear R
 Blender's FLOAT_COLOR attributes store), with alpha 1.
 
 Range: "auto" spans the field's 2nd to 98th percentile (a few spikes, typically at the contact
-line of a perturbed droplet, would otherwise wash the rest of the surface out to white), "fixed"
-the given (low, high); values outside the range saturate. A field that is constant (a perfect
+line of a perturbed droplet, would otherwise wash the rest of the surface out to white), but at
+least +-0.1 % of the mean, so that a relaxed droplet's residual ripple (1e-4 of its curvature)
+is not blown up into stripes; "fixed" uses the given (low, high), for zooming in further. Values
+outside the range saturate. A field that is constant (a perfect
 sphere's mean curvature) gets the neutral colour everywhere instead of amplified rounding noise.
 """
 from __future__ import annotations
@@ -34,6 +36,7 @@ _COOL_WARM_SRGB = np.array([
     [0.706, 0.016, 0.150],
 ])
 AUTO_PERCENTILES = (2.0, 98.0)
+AUTO_MIN_HALF_WIDTH = 1e-3  # relative to |mean|: an automatic range never zooms in further than +-0.1 %
 _RELATIVE_FLAT = 1e-9  # a range narrower than this times the field's magnitude counts as constant
 
 
@@ -66,7 +69,7 @@ def _check_kind(kind: str) -> str:
 def legend_for(values: np.ndarray, kind: str = "mean", mode: str = "auto",
                fixed: tuple[float, float] | None = None) -> ColorLegend:
     """The legend of ``values``: centre = their mean; low/high = their 2nd/98th percentiles ("auto",
-    widened to include the mean) or ``fixed`` (the mean clamped into it)."""
+    widened to at least +-0.1 % of the mean) or ``fixed`` (the mean clamped into it)."""
     _check_kind(kind)
     v = np.asarray(values, dtype=float).ravel()
     v = v[np.isfinite(v)]
@@ -75,7 +78,8 @@ def legend_for(values: np.ndarray, kind: str = "mean", mode: str = "auto",
     center = float(v.mean())
     if mode == "auto":
         low, high = (float(x) for x in np.percentile(v, AUTO_PERCENTILES))
-        low, high = min(low, center), max(high, center)
+        floor = AUTO_MIN_HALF_WIDTH * abs(center)
+        low, high = min(low, center - floor), max(high, center + floor)
     elif mode == "fixed":
         if fixed is None or len(fixed) != 2 or not all(np.isfinite(fixed)) or not fixed[0] < fixed[1]:
             raise ValueError(f"range: a fixed range needs finite low < high, got {fixed}")

@@ -8,17 +8,8 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-
-# Known engine bug (engine/droplet/energy.py since 5e3daa3): for an even degree the periodic v basis is
-# evaluated at params_v outside its shifted knot domain, so diagnose() - and every operator, which
-# reports the diagnostics - fails on such droplets. Strict: once the engine is fixed these cases pass,
-# and the XPASS fails the run until this mark is removed.
-EVEN_DEGREE_ENGINE_BUG = pytest.mark.xfail(
-    strict=True, raises=RuntimeError,
-    reason="engine bug: EnergyModel's periodic basis at params_v outside the knot domain for even degrees")
 
 
 def extension_zip() -> Path:

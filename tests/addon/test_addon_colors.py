@@ -22,6 +22,13 @@ def field(obj, kind):
     return {"MEAN": H, "GAUSSIAN": K, "K1": H + disc, "K2": H - disc}[kind]
 
 
+def auto_range(values):
+    """The automatic range: 2nd to 98th percentile, at least +-0.1 % of the mean."""
+    lo, hi = np.percentile(values, [2, 98])
+    floor = 1e-3 * abs(values.mean())
+    return min(lo, values.mean() - floor), max(hi, values.mean() + floor)
+
+
 def test_curvature_is_a_float_color_point_attribute_one_rgba_per_vertex(bpy):
     obj = perturbed(bpy)
     mesh = obj.data
@@ -43,7 +50,7 @@ def test_automatic_legend_is_the_range_of_the_shown_curvature(bpy, kind):
     values = field(obj, kind)
     s = obj.droplet
     assert s.legend_kind == kind.lower()
-    lo, hi = np.percentile(values, [2, 98])                 # the automatic range: 2nd to 98th percentile
+    lo, hi = auto_range(values)
     assert s.legend_low == pytest.approx(lo, rel=1e-5, abs=1e-6)
     assert s.legend_high == pytest.approx(hi, rel=1e-5, abs=1e-6)
     assert s.legend_center == pytest.approx(values.mean(), rel=1e-5, abs=1e-6)
@@ -73,7 +80,7 @@ def test_fixed_range_is_shown_and_saturates(bpy):
     np.testing.assert_allclose(c[H >= 1.1], np.broadcast_to(s.color_high, c[H >= 1.1].shape), atol=1e-6)
     np.testing.assert_allclose(c[H <= 0.9], np.broadcast_to(s.color_low, c[H <= 0.9].shape), atol=1e-6)
     s.range_mode = "AUTO"
-    assert s.legend_high == pytest.approx(np.percentile(H, 98), rel=1e-5)
+    assert s.legend_high == pytest.approx(auto_range(H)[1], rel=1e-5)
 
 
 def test_colours_follow_the_relaxation(bpy):
@@ -82,7 +89,7 @@ def test_colours_follow_the_relaxation(bpy):
     assert bpy.ops.droplet.relax() == {"FINISHED"}
     H = field(obj, "MEAN")
     assert obj.droplet.legend_high - obj.droplet.legend_low < 0.05 * spread_before
-    assert obj.droplet.legend_high == pytest.approx(np.percentile(H, 98), rel=1e-5)
+    assert obj.droplet.legend_high == pytest.approx(auto_range(H)[1], rel=1e-5)
     np.testing.assert_allclose(H, 1.0, atol=1e-2)  # back to the unit hemisphere (20 x 20 grid)
 
 

@@ -8,8 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from addon_helpers import (EVEN_DEGREE_ENGINE_BUG, cage, cap_height, cap_volume, create, point_floats, points,
-                           vertices)
+from addon_helpers import cage, cap_height, cap_volume, create, point_floats, points, vertices
 from addon_nurbs_reference import domain, evaluate
 
 pytestmark = pytest.mark.bpy
@@ -51,8 +50,7 @@ def test_control_grid_vertices_are_the_data_points(bpy):
     np.testing.assert_allclose(g[1:], p[1:].reshape(-1, 3), atol=1e-6)
 
 
-@pytest.mark.parametrize("grid, degree", [(32, 3), (10, 5),
-                                          pytest.param(10, 4, marks=EVEN_DEGREE_ENGINE_BUG)])
+@pytest.mark.parametrize("grid, degree", [(32, 3), (10, 4), (10, 5)])
 def test_every_mesh_vertex_lies_on_the_exported_nurbs(bpy, tmp_path, grid, degree):
     obj = create(bpy, grid=grid, degree=degree)
     assert bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.08, width=0.4) == {"FINISHED"}

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from addon_helpers import EVEN_DEGREE_ENGINE_BUG, activate, cage, cap_height, create, points, state, vertices
+from addon_helpers import activate, cage, cap_height, create, points, state, vertices
 
 pytestmark = pytest.mark.bpy
 
@@ -219,7 +219,7 @@ def test_export_history_csv(bpy, tmp_path):
                             "wall_s"}
 
 
-@pytest.mark.parametrize("degree", [3, 5, pytest.param(4, marks=EVEN_DEGREE_ENGINE_BUG)])
+@pytest.mark.parametrize("degree", [3, 4, 5])
 def test_export_nurbs_json_describes_the_surface(bpy, tmp_path, degree):
     create(bpy, grid=12, degree=degree)
     path = tmp_path / "nurbs.json"

@@ -17,6 +17,7 @@ any exception is printed (a traceback in the log fails the test) and recorded.
 6. a second run, cancelled with a right-click, restores too.
 """
 import json
+import math
 import os
 import subprocess
 import sys
@@ -157,7 +158,11 @@ def step_machine():
         x, y = screen_xy(window, region)
         xdo("mousemove", x, y)  # the pointer rests in the 3D view, where the keys will go
         with override():
-            result = bpy.ops.droplet.relax("INVOKE_DEFAULT", tolerance=1e-14, max_steps=100000, budget_ms=4.0)
+            # a free contact line spreading from 90 to 30 degrees takes hundreds of steps: the run is
+            # still going when Esc comes, however fast the solver gets
+            result = bpy.ops.droplet.relax("INVOKE_DEFAULT", contact_line="FREE",
+                                           young_angle=math.radians(30.0), tolerance=1e-14, max_steps=100000,
+                                           budget_ms=4.0)
         results["invoke_result"] = sorted(result)
         results["running_after_invoke"] = running()
         state["last"] = state["before"]["co"]
