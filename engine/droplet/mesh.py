@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.fundamental_forms import curvature_from_derivatives, unit
+from ..geometry.fundamental_forms import SurfaceCurvature, curvature_from_normal_sections, unit
 from ..nurbs.basis import basis_matrices
 from ..nurbs.validation import check_degree
 from .model import Droplet
@@ -62,8 +62,9 @@ class Tessellator:
         else:
             self.v = np.linspace(v0, v1, (n - 1) * self.resolution + 1)
         p = droplet.degree
-        self.Bu = basis_matrices(p, lofter.knots_u, self.u, 2)
-        self.Bv = basis_matrices(p, lofter.knots_v, self.v, 2, fold=n if lofter.periodic_v else None)
+        self.lofter = lofter
+        self.Bu = basis_matrices(p, lofter.knots_u, self.u, 2, sparse=True)
+        self.Bv = basis_matrices(p, lofter.knots_v, self.v, 2, fold=n if lofter.periodic_v else None, sparse=True)
         Nu, Nv = self.u.size, self.v.size
         if self.layout == "polar":
             ring = np.arange(Nv)
@@ -79,31 +80,42 @@ class Tessellator:
         return 1 + (Nu - 1) * Nv if self.layout == "polar" else Nu * Nv
 
     def update(self, droplet: Droplet) -> SurfaceMesh:
-        """The mesh of ``droplet`` (same lofting as at construction)."""
-        if droplet.shape != self.shape or droplet.layout != self.layout:
-            raise ValueError("droplet: the tessellator was built for another grid; build a new one")
+        """The mesh of ``droplet``, which must share the lofting (knots) this tessellator was built for."""
+        if droplet.lofter is not self.lofter and not _same_lofting(droplet.lofter, self.lofter):
+            raise ValueError("droplet: its lofting (grid or knots) differs from the one this tessellator "
+                             "was built for, e.g. after a resample; build a new Tessellator")
         P = droplet.control_points
         nu, nv = P.shape[:2]
-        flat = P.reshape(nu, nv * 3)
-        T = [(self.Bu[k] @ flat).reshape(-1, nv, 3) for k in range(3)]
-        d = np.zeros((self.u.size, self.v.size, 3, 3, 3))
-        for k, l in _PAIRS:
-            d[:, :, k, l] = np.einsum("inc,jn->ijc", T[k], self.Bv[l])
-        normal = unit(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]))
+        Nu, Nv = self.u.size, self.v.size
+        flat = np.ascontiguousarray(P).reshape(nu, nv * 3)
+        # u stage (sparse), then the v stage on (nv, 3 Nu) blocks: D[k, l] has shape (Nu, Nv, 3)
+        T = [(self.Bu[k] @ flat).reshape(Nu, nv, 3).transpose(1, 2, 0).reshape(nv, -1) for k in range(3)]
+        D = {(k, l): (self.Bv[l] @ T[k]).reshape(Nv, 3, Nu).transpose(2, 0, 1) for k, l in _PAIRS}
+        su, sv = D[1, 0], D[0, 1]
+        normal = unit(np.cross(su, sv))
+        E, F, G = (np.einsum("...i,...i", a, b) for a, b in ((su, su), (su, sv), (sv, sv)))
+        L, M, N = (np.einsum("...i,...i", D[kl], normal) for kl in ((2, 0), (1, 1), (0, 2)))
         with np.errstate(divide="ignore", invalid="ignore"):
-            curv = curvature_from_derivatives(d, normal)
-        fields = [d[..., 0, 0, :], normal, curv.mean, curv.gaussian, curv.k1, curv.k2]
-        if self.layout == "polar":  # one apex vertex, with the surface's limit normal and curvature
-            s = droplet.surface
-            apex_n = s.normal(0.0, self.v[:1])[0]
-            apex_c = s.curvature(0.0, self.v[:1])
-            apex = [d[0, 0, 0, 0], apex_n, apex_c.mean[0], apex_c.gaussian[0], apex_c.k1[0], apex_c.k2[0]]
+            det = E * G - F * F
+            curv = SurfaceCurvature.from_mean_gaussian(-(E * N - 2 * F * M + G * L) / (2 * det),
+                                                       (L * N - M * M) / det)
+        fields = [D[0, 0], normal, curv.mean, curv.gaussian, curv.k1, curv.k2]
+        if self.layout == "polar":  # one apex vertex: the limit normal and the curvature of the sections
+            tangents, second = su[0], D[2, 0][0]
+            apex_n = unit(np.mean(unit(np.cross(tangents, D[1, 1][0])), axis=0))
+            c = curvature_from_normal_sections(apex_n, tangents, second)
+            apex = [D[0, 0][0, 0], apex_n, c.mean, c.gaussian, c.k1, c.k2]
             fields = [np.concatenate([np.asarray(a)[None], f[1:].reshape((-1,) + f.shape[2:])])
                       for a, f in zip(apex, fields)]
         else:
             fields = [f.reshape((-1,) + f.shape[2:]) for f in fields]
         pos, nrm, H, K, k1, k2 = fields
         return SurfaceMesh(pos, self.quads, self.triangles, nrm, H, K, k1, k2)
+
+
+def _same_lofting(a, b) -> bool:
+    return (a.shape == b.shape and a.degree_u == b.degree_u and np.array_equal(a.knots_u, b.knots_u)
+            and np.array_equal(a.knots_v, b.knots_v))
 
 
 def tessellate(droplet: Droplet, resolution: int = 4) -> SurfaceMesh:
