@@ -273,18 +273,12 @@ def python_startup() -> float:
 # ---------------------------------------------------------------------------- report
 def plot(path: str, evolver: list[dict], engine: list[dict]) -> str | None:
     """Both error curves against time, log-log (skipped without matplotlib)."""
-    # The repository's own top-level packaging/ (the add-on's build scripts) would shadow the
-    # PyPI `packaging` that matplotlib imports: import it with the repository off the path.
-    saved = sys.path[:]
-    sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != REPO]
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
         return None
-    finally:
-        sys.path[:] = saved
     fig, axes = plt.subplots(1, 2, figsize=(8.4, 3.4), dpi=100, sharey=True)
     for ax, key, title in zip(axes, ("energy_err", "apex_err"), ("energy", "apex height")):
         for ev, style in zip(evolver, ("s-", "D--")):
