@@ -14,11 +14,13 @@ import argparse
 import time
 from pathlib import Path
 
-import numpy as np
+from . import solver_common  # noqa: F401  (before numpy: one BLAS thread, as in the other benchmarks)
 
-from engine.cli.relax import random_bumps
-from engine.droplet import make_solver, spherical_cap
-from engine.droplet.cap import cap_from_base_and_volume
+import numpy as np  # noqa: E402
+
+from engine.cli.relax import random_bumps  # noqa: E402
+from engine.droplet import make_solver, spherical_cap  # noqa: E402
+from engine.droplet.cap import cap_from_base_and_volume  # noqa: E402
 
 GRID = 16
 
