@@ -30,6 +30,24 @@ def solver_for(obj):
     return settings.make_solver(obj, settings.with_settings(obj, store.load(obj)))
 
 
+def advance_synchronously(op, context, advance):
+    """Run ``advance(solver)`` on the active droplet's solver and store the outcome.
+
+    Returns (object, solver), or the operator's CANCELLED result after reporting a user error.
+    """
+    obj = store.active_droplet(context)
+    try:
+        op.sync_settings(obj)
+        solver = solver_for(obj)
+        bake.clear(obj)
+        advance(solver)
+        commit(obj, solver, solver.history)
+        display.show(obj, solver.state)
+    except USER_ERRORS as exc:
+        return None, fail(op, exc)
+    return obj, solver
+
+
 class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
     """Relax the droplet to its capillary equilibrium (Esc or right-click cancels and restores)"""
     bl_idname = "droplet.relax"
@@ -46,16 +64,9 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
 
     # --------------------------------------------------------------- synchronous (scripts)
     def execute(self, context):
-        obj = store.active_droplet(context)
-        try:
-            self.sync_settings(obj)
-            solver = solver_for(obj)
-            bake.clear(obj)
-            solver.run()
-            commit(obj, solver, solver.history)
-            display.show(obj, solver.state)
-        except USER_ERRORS as exc:
-            return fail(self, exc)
+        obj, solver = advance_synchronously(self, context, lambda s: s.run())
+        if obj is None:
+            return solver
         self.report({"INFO"} if solver.converged else {"WARNING"}, f"{obj.name}: {solver.message} "
                     f"after {solver.steps} steps")
         return {"FINISHED"}
@@ -171,16 +182,9 @@ class DROPLET_OT_step(SolverProperties, bpy.types.Operator):
         return poll_droplet(cls, context)
 
     def execute(self, context):
-        obj = store.active_droplet(context)
-        try:
-            self.sync_settings(obj)
-            solver = solver_for(obj)
-            bake.clear(obj)
-            solver.step()
-            commit(obj, solver, solver.history)
-            display.show(obj, solver.state)
-        except USER_ERRORS as exc:
-            return fail(self, exc)
+        obj, solver = advance_synchronously(self, context, lambda s: s.step())
+        if obj is None:
+            return solver
         rec = solver.history[-1]
         self.report({"INFO"}, f"{obj.name}: step {obj.droplet.steps}, energy {rec.energy:.8g}, "
                               f"volume error {rec.volume_rel_error:.1e}")
