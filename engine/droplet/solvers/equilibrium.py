@@ -162,7 +162,8 @@ class EquilibriumSolver(Stepper):
         if status == "converged":
             if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
                 self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
-                self._try_resample()
+                if not self._try_resample():
+                    self._final_resamples = _FINAL_RESAMPLES  # this grid beats its redistribution: keep it
             else:
                 self._finish(True, f"converged: residual {residual:.1e} < tol {self.tol:.0e}")
         elif status == "below":
@@ -234,7 +235,7 @@ class EquilibriumSolver(Stepper):
             self.pairs.append((s, y, 1.0 / sy))
         self._set_state(P, fields, w_new, ev)
 
-    def _try_resample(self) -> None:
+    def _try_resample(self) -> bool:
         """Redistribute the data points on the current surface and keep the new grid only if it pays.
 
         The redistributed grid is interpolated again, which changes the shape slightly; it is kept
@@ -250,16 +251,18 @@ class EquilibriumSolver(Stepper):
         self._restore_volume()
         for _ in range(_RESAMPLE_TRIAL):
             if self.eval.energy <= before:
-                return
+                return True
             _, status = self._iterate()
             if status in ("converged", "below", "stuck"):
                 break
-        if self.eval.energy > before:
-            counters = (self.resamples, self.rebases, self._final_resamples)
-            self.__dict__.update(saved)
-            self.resamples, self.rebases, self._final_resamples = counters
-            self.rejected_resamples += 1
-            self._resample_quality *= 2.0
+        if self.eval.energy <= before:
+            return True
+        counters = (self.resamples, self.rebases, self._final_resamples)
+        self.__dict__.update(saved)
+        self.resamples, self.rebases, self._final_resamples = counters
+        self.rejected_resamples += 1
+        self._resample_quality *= 2.0
+        return False
 
     def _energy_volume(self) -> tuple[float, float]:
         return self.eval.energy, self.eval.volume
