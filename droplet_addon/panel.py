@@ -22,6 +22,14 @@ class _NeedsDroplet(_DropletPanel):
     def poll(cls, context):
         return store.active_droplet(context) is not None
 
+    def settings_layout(self, context):
+        """The active droplet, its settings and this panel's layout with property-split columns."""
+        obj = store.active_droplet(context)
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        return obj, obj.droplet, layout
+
 
 class DROPLET_PT_create(_DropletPanel, bpy.types.Panel):
     bl_label = "Create"
@@ -81,11 +89,7 @@ class DROPLET_PT_physics(_NeedsDroplet, bpy.types.Panel):
     bl_idname = "DROPLET_PT_physics"
 
     def draw(self, context):
-        obj = store.active_droplet(context)
-        s = obj.droplet
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        obj, s, layout = self.settings_layout(context)
         layout.enabled = running.session_of(obj) is None
         for name in ("method", "contact_line", "young_angle", "gravity"):
             layout.prop(s, name)
@@ -146,11 +150,7 @@ class DROPLET_PT_display(_NeedsDroplet, bpy.types.Panel):
     bl_idname = "DROPLET_PT_display"
 
     def draw(self, context):
-        obj = store.active_droplet(context)
-        s = obj.droplet
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        obj, s, layout = self.settings_layout(context)
         layout.prop(s, "curvature_kind")
         layout.prop(s, "range_mode")
         if s.range_mode == "FIXED":

@@ -34,6 +34,16 @@ def poll_droplet(cls, context, *, idle: bool = True) -> bool:
     return True
 
 
+def poll_droplet_where(cls, context, condition, message: str, *, idle: bool = True) -> bool:
+    """poll_droplet, and then ``condition(droplet_object)``, else greyed out with ``message``."""
+    if not poll_droplet(cls, context, idle=idle):
+        return False
+    if not condition(store.active_droplet(context)):
+        set_poll_message(cls, message)
+        return False
+    return True
+
+
 def fail(op, exc: BaseException) -> set[str]:
     op.report({"ERROR"}, str(exc))
     return {"CANCELLED"}

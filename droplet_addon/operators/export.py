@@ -10,7 +10,7 @@ from bpy_extras.io_utils import ExportHelper
 
 from .. import engine_link, records, store
 from ..limits import InputError
-from .common import USER_ERRORS, fail, poll_droplet, set_poll_message
+from .common import USER_ERRORS, fail, poll_droplet, poll_droplet_where
 
 
 def _write(path: str, text: str) -> Path:
@@ -31,12 +31,8 @@ class DROPLET_OT_export_history(bpy.types.Operator, ExportHelper):
 
     @classmethod
     def poll(cls, context):
-        if not poll_droplet(cls, context, idle=False):
-            return False
-        if store.active_droplet(context).droplet.steps == 0:
-            set_poll_message(cls, "No history yet: relax or step the droplet first")
-            return False
-        return True
+        return poll_droplet_where(cls, context, lambda obj: obj.droplet.steps > 0,
+                                  "No history yet: relax or step the droplet first", idle=False)
 
     def execute(self, context):
         obj = store.active_droplet(context)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import bpy
 
 from .. import bake, display, engine_link, records, store
-from .common import USER_ERRORS, fail, poll_droplet, set_poll_message
+from .common import USER_ERRORS, fail, poll_droplet_where
 
 
 class DROPLET_OT_reset(bpy.types.Operator):
@@ -15,12 +15,8 @@ class DROPLET_OT_reset(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if not poll_droplet(cls, context):
-            return False
-        if not store.active_droplet(context).droplet.start_state:
-            set_poll_message(cls, "This droplet has no stored start to reset to")
-            return False
-        return True
+        return poll_droplet_where(cls, context, lambda obj: bool(obj.droplet.start_state),
+                                  "This droplet has no stored start to reset to")
 
     def execute(self, context):
         obj = store.active_droplet(context)

@@ -6,7 +6,7 @@ import numpy as np
 from bpy.props import IntProperty
 
 from .. import bake, store
-from .common import USER_ERRORS, SolverProperties, fail, poll_droplet, set_poll_message
+from .common import USER_ERRORS, SolverProperties, fail, poll_droplet, poll_droplet_where
 from ..properties import add_properties, solver_properties
 from .relax import solver_for
 
@@ -68,12 +68,7 @@ class DROPLET_OT_bake_clear(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if not poll_droplet(cls, context):
-            return False
-        if not bake.has_bake(store.active_droplet(context)):
-            set_poll_message(cls, "Nothing baked on this droplet")
-            return False
-        return True
+        return poll_droplet_where(cls, context, bake.has_bake, "Nothing baked on this droplet")
 
     def execute(self, context):
         bake.clear(store.active_droplet(context))
