@@ -196,7 +196,7 @@ class EnergyModel:
         volume = float(np.sum(zJW))
         G = physics.gravity
         gravity_term = 0.5 * G * float(np.sum(z * zJW))
-        wetting, base_area, _ = self._wetting(P, physics, False)
+        wetting, base_area = self._wetting(P, physics)
         out = Evaluation(area, volume, gravity_term, wetting, base_area)
         out._pending = (P, physics, f, nx, ny, J, dA, z, zW)
         if gradient:
@@ -236,30 +236,28 @@ class EnergyModel:
         np.multiply(J, G * zW, out=dSz[:, 0])
         np.multiply(J, W, out=dSz[:, 1])
         grads = self._backprop(dSu, dSv, dSz)
-        ev.grad_energy = grads[0] + self._wetting(P, physics, True)[2]
+        ev.grad_energy = grads[0] + self._wetting_gradient(P, physics)
         ev.grad_volume = grads[1]
         ev._pending = None
         return ev
 
-    def _wetting(self, P: np.ndarray, physics: Physics, gradient: bool):
-        """Wetting energy -integral(cos theta_Y dA) over the base, base area, and its gradient."""
-        grad = np.zeros(P.shape) if gradient else None
+    def _wetting(self, P: np.ndarray, physics: Physics) -> tuple[float, float]:
+        """Wetting energy -integral(cos theta_Y dA) over the base, and the base area."""
         base_area = 0.0
-        flux = 0.0  # integral of cos(theta_Y) over the base when theta_Y varies
-        patterned = physics.young_angle_field is not None
-        if patterned:
-            flux = self._base_integral(P, physics)
-        for index, B, w, C, T in self.boundary.curves(P):
+        for _, _, w, C, T in self.boundary.curves(P):
             base_area += 0.5 * float(np.sum(w * (C[:, 0] * T[:, 1] - C[:, 1] * T[:, 0])))
-            if gradient:
-                f = physics.cos_young(C[:, 0], C[:, 1])
-                # d/dP_l of -integral over the base of f = -closed integral f N_l (y', -x') dv
-                normal_flux = np.stack([T[:, 1], -T[:, 0], np.zeros(len(C))], axis=1)
-                g = -(B[0].T @ ((w * f)[:, None] * normal_flux))
-                np.add.at(grad.reshape(-1, 3), index, g)
-        if not patterned:
-            flux = float(physics.cos_young(np.zeros(1), np.zeros(1))[0]) * base_area
-        return -flux, base_area, grad
+        if physics.young_angle_field is not None:
+            return -self._base_integral(P, physics), base_area
+        return -float(np.cos(np.radians(physics.young_angle))) * base_area, base_area
+
+    def _wetting_gradient(self, P: np.ndarray, physics: Physics) -> np.ndarray:
+        """d/dP_l of -integral over the base of f = -closed integral f(C) N_l (y', -x') dv, f = cos theta_Y."""
+        grad = np.zeros(P.shape)
+        for index, B, w, C, T in self.boundary.curves(P):
+            f = physics.cos_young(C[:, 0], C[:, 1])
+            normal_flux = np.stack([T[:, 1], -T[:, 0], np.zeros(len(C))], axis=1)
+            np.add.at(grad.reshape(-1, 3), index, -(B[0].T @ ((w * f)[:, None] * normal_flux)))
+        return grad
 
     def _base_integral(self, P: np.ndarray, physics: Physics) -> float:
         """integral over the base of cos(theta_Y(x, y)), radially from the base centre c.
@@ -284,47 +282,53 @@ class EnergyModel:
 
     def volume_cubic_fields(self, a: Fields, b: Fields) -> np.ndarray:
         """The same from the fields a of P and b of D."""
-        z0, z1 = a.S[:, 2], b.S[:, 2]  # (Qv, Qu)
-        # J(t) = (x_u + t dx_u)(y_v + t dy_v) - (x_v + t dx_v)(y_u + t dy_u) = j0 + j1 t + j2 t^2
-        j0 = a.Su[:, 0] * a.Sv[:, 1] - a.Sv[:, 0] * a.Su[:, 1]
-        j1 = (a.Su[:, 0] * b.Sv[:, 1] + b.Su[:, 0] * a.Sv[:, 1]
-              - a.Sv[:, 0] * b.Su[:, 1] - b.Sv[:, 0] * a.Su[:, 1])
-        j2 = b.Su[:, 0] * b.Sv[:, 1] - b.Sv[:, 0] * b.Su[:, 1]
-        W = self.W
-        return np.array([np.sum(W * z0 * j0), np.sum(W * (z0 * j1 + z1 * j0)),
-                         np.sum(W * (z0 * j2 + z1 * j1)), np.sum(W * z1 * j2)])
+        return VolumeCubic(self.W, b).coefficients(a.S[:, 2], a.Su[:, 0], a.Su[:, 1], a.Sv[:, 0], a.Sv[:, 1])
 
 
-class VolumeLine:
-    """The volume along a line search with exact restoration: V(P + alpha Dp + t D), with D fixed.
+class VolumeCubic:
+    """V(X + t D) = c0 + c1 t + c2 t^2 + c3 t^3 for a fixed direction D (fields FD) and any X.
 
-    All fields are linear in the control points, so for each trial alpha the cubic in t needs only
-    the five components of (F + alpha Fp) that enter the volume; the parts that depend on D alone
-    (its J and its z) are computed once per direction.
+    With J(t) = (x_u + t dx_u)(y_v + t dy_v) - (x_v + t dx_v)(y_u + t dy_u) = j0 + j1 t + j2 t^2 and
+    z(t) = z0 + t dz, V = integral z J. The parts of D alone (dz, j2, c3) are computed once, so each
+    X costs only the five components of its fields that enter the volume.
     """
 
-    def __init__(self, model: "EnergyModel", F: Fields, Fp: Fields, FD: Fields):
-        self.W, self.F, self.Fp, self.FD = model.W, F, Fp, FD
+    def __init__(self, W: np.ndarray, FD: Fields):
+        self.W = W
         self.bz = FD.S[:, 2]
         self.bxu, self.byu = FD.Su[:, 0], FD.Su[:, 1]
         self.bxv, self.byv = FD.Sv[:, 0], FD.Sv[:, 1]
-        self.Wbz = self.W * self.bz
+        self.Wbz = W * self.bz
         j2 = self.bxu * self.byv - self.bxv * self.byu
-        self.Wj2 = self.W * j2
+        self.Wj2 = W * j2
         self.c3 = float(np.sum(self.Wbz * j2))
+
+    def coefficients(self, z0, xu, yu, xv, yv) -> np.ndarray:
+        """c0..c3 for X whose fields have these components at the nodes."""
+        j0 = xu * yv - xv * yu
+        j1 = xu * self.byv + self.bxu * yv - xv * self.byu - self.bxv * yu
+        Wz0 = self.W * z0
+        return np.array([float(np.sum(Wz0 * j0)), float(np.sum(Wz0 * j1) + np.sum(self.Wbz * j0)),
+                         float(np.sum(z0 * self.Wj2) + np.sum(self.Wbz * j1)), self.c3])
+
+
+class VolumeLine(VolumeCubic):
+    """The volume along a line search with exact restoration: V(P + alpha Dp + t D), with D fixed.
+
+    All fields are linear in the control points, so a trial alpha needs no new products: only the
+    five components of F + alpha Fp that enter the volume.
+    """
+
+    def __init__(self, model: "EnergyModel", F: Fields, Fp: Fields, FD: Fields):
+        super().__init__(model.W, FD)
+        self.F, self.Fp, self.FD = F, Fp, FD
 
     def offset(self, alpha: float, target: float) -> float:
         """t with V(P + alpha Dp + t D) = target (NaN if the cubic has no real root)."""
         F, Fp = self.F, self.Fp
-        z0 = F.S[:, 2] + alpha * Fp.S[:, 2]
-        xu, yu = F.Su[:, 0] + alpha * Fp.Su[:, 0], F.Su[:, 1] + alpha * Fp.Su[:, 1]
-        xv, yv = F.Sv[:, 0] + alpha * Fp.Sv[:, 0], F.Sv[:, 1] + alpha * Fp.Sv[:, 1]
-        j0 = xu * yv - xv * yu
-        j1 = xu * self.byv + self.bxu * yv - xv * self.byu - self.bxv * yu
-        Wz0 = self.W * z0
-        coeffs = [float(np.sum(Wz0 * j0)), float(np.sum(Wz0 * j1) + np.sum(self.Wbz * j0)),
-                  float(np.sum(z0 * self.Wj2) + np.sum(self.Wbz * j1)), self.c3]
-        return solve_cubic_nearest(np.array(coeffs), target)
+        parts = [F.S[:, 2] + alpha * Fp.S[:, 2]] + [getattr(F, n)[:, c] + alpha * getattr(Fp, n)[:, c]
+                                                  for n, c in (("Su", 0), ("Su", 1), ("Sv", 0), ("Sv", 1))]
+        return solve_cubic_nearest(self.coefficients(*parts), target)
 
     def fields(self, alpha: float, t: float) -> Fields:
         """Fields of P + alpha Dp + t D."""

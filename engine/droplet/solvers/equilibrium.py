@@ -80,7 +80,6 @@ class EquilibriumSolver(Stepper):
             self.model = EnergyModel(droplet, self.points_per_span)
         self.state = droplet
         self.P = np.ascontiguousarray(droplet.control_points)
-        self.fields = self.model.fields(self.P)
         self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE)
 
     def _rebase(self, metric: bool = True) -> None:
