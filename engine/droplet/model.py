@@ -74,7 +74,7 @@ class Droplet:
     """Data points (m, n, 3), their frozen lofting, and the physics. Immutable: operations return new droplets.
 
     ``points[i, j]`` sits at parameters (params_u[i], params_v[j]); ``surface`` is the lofted
-    NurbsSurface (cached). Masks over the grid say which points are the apex and the contact line.
+    NurbsSurface (cached). ``contact_mask`` says which points are on the contact line.
     """
 
     def __init__(self, points, layout: str, degree: int, physics: Physics, lofter: Lofter | None = None,
@@ -121,14 +121,6 @@ class Droplet:
     def contact_mask(self) -> np.ndarray:
         """Points on the contact line (on the substrate z = 0)."""
         return self.contact_mask_for(*self.shape)
-
-    @property
-    def apex_mask(self) -> np.ndarray:
-        """The collapsed apex row of a polar grid (empty for a square grid)."""
-        mask = np.zeros(self.shape, dtype=bool)
-        if self.layout == "polar":
-            mask[0] = True
-        return mask
 
     @property
     def params(self) -> tuple[np.ndarray, np.ndarray]:
