@@ -132,3 +132,28 @@ def test_resampling_restores_the_target_spacing_and_keeps_a_pinned_line():
 def test_bad_droplet_parameters(bad, word):
     with pytest.raises(ValueError, match=word):
         spherical_cap(**bad)
+
+
+def test_grid_indices_and_vertices_of_the_control_grid():
+    from engine.droplet import control_grid_vertices, grid_indices
+    drop = spherical_cap(8)
+    grid = control_grid(drop)
+    assert np.array_equal(control_grid_vertices(drop), grid.vertices)
+    m, n = drop.shape
+    assert grid_indices(drop, [1 + 2 * n + 3]).tolist() == [[3, 3]]  # vertex 1 is (1, 0), rows of n
+    apex = grid_indices(drop, [0])
+    assert sorted(map(tuple, apex)) == [(0, j) for j in range(n)]  # the apex is its whole row
+    with pytest.raises(ValueError, match="vertex_ids"):
+        grid_indices(drop, [len(grid.vertices)])
+
+
+def test_tessellator_fits_only_its_own_lofting():
+    from engine.droplet import Tessellator
+    drop = spherical_cap(10)
+    tess = Tessellator(drop, 2)
+    assert tess.fits(drop.with_points(drop.points * 1.01))  # same lofting
+    other = spherical_cap(10, clustering=0.2)  # other parameters, hence other knots
+    assert not np.array_equal(other.lofter.knots_u, drop.lofter.knots_u)
+    assert not tess.fits(other)
+    with pytest.raises(ValueError, match="lofting"):
+        tess.update(other)

@@ -9,7 +9,8 @@ Typical use::
 """
 from .cap import Cap, cap_from_base_and_angle, cap_from_base_and_volume, cap_from_volume_and_angle
 from .diagnostics import Diagnostics, diagnose
-from .mesh import ControlGrid, SurfaceMesh, Tessellator, control_grid, points_from_control_grid, tessellate
+from .mesh import (ControlGrid, SurfaceMesh, Tessellator, control_grid, control_grid_vertices, grid_indices,
+                   points_from_control_grid, tessellate)
 from .model import CONTACT_LINES, GRAVITY_RANGE, LAYOUTS, YOUNG_ANGLE_RANGE, Droplet, Physics
 from .perturb import bump_perturbation, move_points, move_selected, random_perturbation
 from .resample import grid_quality, resample

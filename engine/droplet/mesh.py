@@ -79,9 +79,18 @@ class Tessellator:
         Nu, Nv = self.u.size, self.v.size
         return 1 + (Nu - 1) * Nv if self.layout == "polar" else Nu * Nv
 
+    def fits(self, droplet: Droplet) -> bool:
+        """Whether ``droplet`` has the lofting (grid, degree, knots) this tessellator was built for."""
+        if droplet.lofter is self.lofter:
+            return True
+        if not _same_lofting(droplet.lofter, self.lofter):
+            return False
+        self.lofter = droplet.lofter  # same knots: the next check is an identity test
+        return True
+
     def update(self, droplet: Droplet) -> SurfaceMesh:
         """The mesh of ``droplet``, which must share the lofting (knots) this tessellator was built for."""
-        if droplet.lofter is not self.lofter and not _same_lofting(droplet.lofter, self.lofter):
+        if not self.fits(droplet):
             raise ValueError("droplet: its lofting (grid or knots) differs from the one this tessellator "
                              "was built for, e.g. after a resample; build a new Tessellator")
         P = droplet.control_points
@@ -134,8 +143,8 @@ class ControlGrid:
 
 def control_grid(droplet: Droplet) -> ControlGrid:
     m, n = droplet.shape
+    verts = control_grid_vertices(droplet)
     if droplet.layout == "polar":
-        verts = np.concatenate([droplet.points[:1, 0], droplet.points[1:].reshape(-1, 3)])
         index = np.concatenate([[[0, 0]], np.stack(np.meshgrid(np.arange(1, m), np.arange(n), indexing="ij"),
                                                     axis=-1).reshape(-1, 2)])
         ring = np.arange(n)
@@ -147,14 +156,37 @@ def control_grid(droplet: Droplet) -> ControlGrid:
         rings = np.stack([vid(i, j), vid(i, (j + 1) % n)], axis=-1).reshape(-1, 2)
         edges = np.concatenate([spokes, meridians, rings])
     else:
-        verts = droplet.points.reshape(-1, 3)
         index = np.stack(np.meshgrid(np.arange(m), np.arange(n), indexing="ij"), axis=-1).reshape(-1, 2)
         i, j = np.meshgrid(np.arange(m - 1), np.arange(n), indexing="ij")
         down = np.stack([i * n + j, (i + 1) * n + j], axis=-1).reshape(-1, 2)
         i, j = np.meshgrid(np.arange(m), np.arange(n - 1), indexing="ij")
         across = np.stack([i * n + j, i * n + j + 1], axis=-1).reshape(-1, 2)
         edges = np.concatenate([down, across])
-    return ControlGrid(np.array(verts), edges, index)
+    return ControlGrid(verts, edges, index)
+
+
+def control_grid_vertices(droplet: Droplet) -> np.ndarray:
+    """The control grid's vertices alone (K, 3), in :func:`control_grid` order: what a display
+    updates every step, without rebuilding the edges."""
+    if droplet.layout == "polar":
+        return np.concatenate([droplet.points[:1, 0], droplet.points[1:].reshape(-1, 3)])
+    return droplet.points.reshape(-1, 3).copy()
+
+
+def grid_indices(droplet: Droplet, vertex_ids) -> np.ndarray:
+    """(i, j) grid indices of control-grid vertices (:func:`control_grid` order), shape (k, 2).
+
+    The polar apex vertex stands for its whole collapsed row, so it yields every (0, j).
+    """
+    grid = control_grid(droplet)
+    ids = np.asarray(vertex_ids, dtype=int).ravel()
+    if ids.size and (ids.min() < 0 or ids.max() >= len(grid.vertices)):
+        raise ValueError(f"vertex_ids must lie in [0, {len(grid.vertices) - 1}] (the control grid's vertices)")
+    index = grid.grid_index[ids]
+    if droplet.layout == "polar" and np.any(index[:, 0] == 0):
+        n = droplet.shape[1]
+        index = np.concatenate([index[index[:, 0] != 0], np.stack([np.zeros(n, int), np.arange(n)], axis=-1)])
+    return index
 
 
 def points_from_control_grid(droplet: Droplet, vertices) -> np.ndarray:
