@@ -63,11 +63,11 @@ def young_laplace_free(V: float, young_deg: float, G: float) -> dict:
         y0 = [s0, s0 * s0 / (2 * b), s0 / b, 0.0]
         event = lambda s, y, b: y[2] - theta
         event.terminal, event.direction = True, 1
-        sol = solve_ivp(rhs, (s0, 50.0), y0, args=(b,), events=event, rtol=1e-12, atol=1e-14)
+        sol = solve_ivp(rhs, (s0, 500.0), y0, args=(b,), events=event, rtol=1e-12, atol=1e-14)
         x, z, phi, vol = sol.y_events[0][0]
         return x, z, vol
 
-    log_b = brentq(lambda lb: shoot(lb)[2] - V_scaled, np.log(1e-3), np.log(1e3), xtol=1e-14)
+    log_b = brentq(lambda lb: shoot(lb)[2] - V_scaled, np.log(1e-3), np.log(1e5), xtol=1e-14)
     x, z, vol = shoot(log_b)
     b = np.exp(log_b)
     # exact self-check (vertical force balance) from the notes

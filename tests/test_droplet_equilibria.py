@@ -8,13 +8,14 @@ import numpy as np
 import pytest
 
 from engine.cli.relax import random_bumps
-from engine.droplet import make_solver, spherical_cap
+from engine.droplet import diagnose, grid_quality, make_solver, spherical_cap
 from reference_solutions import cap_angle_deg, cap_height, free_cap_minimiser, young_laplace_free
 
 
 def relaxed(drop, seed=1, amplitude=0.04, **options):
     solver = make_solver(random_bumps(drop, amplitude, seed), **options).run()
     assert solver.converged, solver.message
+    assert grid_quality(solver.state) < 0.03  # converged on a grid at its target spacing
     return solver
 
 
@@ -51,6 +52,8 @@ def test_free_line_young_angle_60():
     solver = relaxed(spherical_cap(32, volume=1.0, contact_line="free", young_angle=60.0))
     d = solver.diagnostics
     assert abs(ref["theta"] - 60.0) < 1e-4  # minimising over caps returns Young's angle
+    for key, issue in (("a", 0.997458), ("h", 0.575882), ("E", 2.604699)):  # the issue's numbers
+        assert_rel(ref[key], issue, 1e-6)
     assert_rel(d.base_radius["mean"], ref["a"], 1e-4)
     assert_rel(d.base_radius["min"], ref["a"], 1e-4)
     assert_rel(d.base_radius["max"], ref["a"], 1e-4)
@@ -62,6 +65,8 @@ def test_free_line_young_angle_60():
 
 def test_free_line_with_gravity_matches_young_laplace():
     ref = young_laplace_free(4.18879, 90.0, 1.0)
+    assert_rel(ref["h"], 1.04291, 5e-6)  # the ODE against the issue's numbers
+    assert_rel(ref["a"], 1.38849, 5e-6)
     solver = relaxed(spherical_cap(32, volume=4.18879, contact_line="free", young_angle=90.0, gravity=1.0))
     d = solver.diagnostics
     assert_rel(d.apex_height, ref["h"], 5e-4)
@@ -75,7 +80,7 @@ def test_free_line_with_gravity_matches_young_laplace():
 def test_energy_never_increases_and_volume_is_held_every_step(young):
     drop = random_bumps(spherical_cap(24, volume=1.0, contact_line="free", young_angle=young), 0.05, 3)
     solver = make_solver(drop).run()
-    energies = np.array([r.energy for r in solver.history])
+    energies = np.array([solver.start.energy] + [r.energy for r in solver.history])  # step 0 first
     assert np.all(np.diff(energies) <= 1e-12 * abs(energies[0]))
     assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-10
     assert energies[-1] < energies[0]

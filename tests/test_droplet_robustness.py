@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from engine.droplet import diagnose, make_solver, quartic_dome, spherical_cap
-from reference_solutions import free_cap_minimiser
+from reference_solutions import free_cap_minimiser, young_laplace_free
 
 
 def finite_history(solver):
@@ -34,13 +34,16 @@ def test_tiny_and_large_volumes_scale(volume):
 
 
 def test_puddle_under_strong_gravity():
-    """G = 10: a puddle much wider than high; the height tends to 2 l_c sin(theta/2) for large drops."""
+    """G = 10, V = 20: a puddle much wider than high, against the Young-Laplace ODE (its height is
+    already within 4 % of the large-drop limit 2 l_c sin(theta / 2))."""
+    ref = young_laplace_free(20.0, 90.0, 10.0)
     solver = make_solver(spherical_cap(24, volume=20.0, contact_line="free", young_angle=90.0, gravity=10.0)).run()
     assert solver.converged, solver.message
     d = solver.diagnostics
-    puddle = 2 / np.sqrt(10.0) * np.sin(np.radians(45.0))
+    assert abs(d.apex_height / ref["h"] - 1) < 5e-4
+    assert abs(d.base_radius["mean"] / ref["a"] - 1) < 5e-4
     assert d.base_radius["mean"] > 5 * d.apex_height
-    assert abs(d.apex_height - puddle) < 0.05 * puddle
+    assert abs(ref["h"] / (2 / np.sqrt(10.0) * np.sin(np.radians(45.0))) - 1) < 0.05
     assert finite_history(solver)
 
 
@@ -62,7 +65,7 @@ def test_dome_over_a_square_keeps_its_volume_and_settles():
         start = diagnose(drop)
         solver = make_solver(drop).run()
         assert solver.converged, solver.message
-        energies = np.array([r.energy for r in solver.history])
+        energies = np.array([solver.start.energy] + [r.energy for r in solver.history])
         assert np.all(np.diff(energies) <= 1e-12 * energies[0])
         assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-10
         d = solver.diagnostics

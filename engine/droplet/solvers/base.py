@@ -1,8 +1,9 @@
 """The stepper interface every solver follows.
 
 The Blender operator runs one step per timer tick and scripts run to the end, so a solver is an
-object with ``step()``, a ``done`` flag, and ``state`` (the current Droplet), ``record`` (the
-numbers of the last step) and ``diagnostics`` (the full set, computed on demand) after each step.
+object with ``step()``, a ``done`` flag, and ``state`` (the current Droplet), ``history`` (a
+StepRecord per step) and ``diagnostics`` (the full set, computed on demand) after each step.
+``start`` is the record of the state the steps start from (step 0, its volume already restored).
 """
 from __future__ import annotations
 

@@ -72,6 +72,7 @@ class EquilibriumSolver(Stepper):
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
+        self.start = self._record(float("nan"))
 
     # -------------------------------------------------------------- state
     def _adopt(self, droplet: Droplet) -> None:

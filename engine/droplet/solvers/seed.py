@@ -66,6 +66,7 @@ class SeedSolver(Stepper):
         self._since_best = 0
         self.P = droplet.control_points
         self._restore_uniformly()
+        self.start = self._record(float("nan"))
 
     # -------------------------------------------------------------- geometry at the data points
     def chi(self) -> tuple[np.ndarray, np.ndarray]:
