@@ -14,7 +14,6 @@ from __future__ import annotations
 import uuid
 from dataclasses import dataclass
 
-
 from . import engine_link, limits
 from .limits import InputError
 
@@ -131,23 +130,7 @@ def tessellator(obj, drop):
     if entry is None:
         entry = _cache[key] = _Entry(settings.token, drop)
     tess = entry.tessellator
-    if tess is None or entry.resolution != res or not _same_lofting(tess, drop):
+    if tess is None or entry.resolution != res or not tess.fits(drop):
         entry.tessellator = tess = engine_link.droplet().Tessellator(drop, res)
         entry.resolution = res
-        tess._lofter = drop.lofter
     return tess
-
-
-def _same_lofting(tess, drop) -> bool:
-    lofter = getattr(tess, "_lofter", None)
-    if lofter is drop.lofter:
-        return True
-    if lofter is None or tess.shape != drop.shape or tess.layout != drop.layout:
-        return False
-    import numpy as np
-    same = (np.array_equal(lofter.knots_u, drop.lofter.knots_u) and np.array_equal(lofter.knots_v,
-                                                                                   drop.lofter.knots_v)
-            and lofter.degree_u == drop.lofter.degree_u)
-    if same:
-        tess._lofter = drop.lofter
-    return same
