@@ -96,7 +96,7 @@ def main(argv: list[str]) -> int:
         smesh = store.tessellator(obj, solver.state).update(solver.state)  # what display.show does,
         t2 = time.perf_counter()                                           # split in its two halves
         mesh_io.write_surface(obj, smesh)
-        mesh_io.write_cage(cage, engine.control_grid(solver.state))
+        mesh_io.write_cage(cage, engine.control_grid_vertices(solver.state))
         t3 = time.perf_counter()
         steps.append(t1 - t0)
         tessellations.append(t2 - t1)

@@ -2,7 +2,7 @@
 
 ``show`` is what every operator and every modal tick calls after the state changed: tessellate
 (cached basis matrices), write the surface mesh with its curvature attributes and colours, and
-move the control grid's vertices.
+move the control grid's vertices (rebuilding the grid only if its vertex count was edited).
 """
 from __future__ import annotations
 
@@ -13,11 +13,16 @@ from . import engine_link, mesh_io, store
 
 def show(obj, drop) -> None:
     """Write ``drop`` to the droplet's surface mesh and its control grid (if it still exists)."""
-    smesh = store.tessellator(obj, drop).update(drop)
-    mesh_io.write_surface(obj, smesh)
+    eng = engine_link.droplet()
+    mesh_io.write_surface(obj, store.tessellator(obj, drop).update(drop))
     cage = store.cage_of(obj)
-    if cage is not None:
-        mesh_io.write_cage(cage, engine_link.droplet().control_grid(drop))
+    if cage is None:
+        return
+    vertices = eng.control_grid_vertices(drop)  # every tick: the vertices move, the edges stay
+    if len(cage.data.vertices) == len(vertices):
+        mesh_io.write_cage(cage, vertices)
+    else:  # vertices were added or deleted by hand: build the grid anew
+        mesh_io.build_cage(cage.data, eng.control_grid(drop))
 
 
 def use_attribute_colors(context) -> None:

@@ -85,13 +85,11 @@ def write_surface(obj, smesh) -> None:
     mesh.update()
 
 
-def write_cage(cage, grid) -> None:
+def write_cage(cage, vertices) -> None:
+    """Move the control grid's vertices (K, 3, as many as the mesh has) to the droplet's data points."""
     mesh = cage.data
-    if len(mesh.vertices) != len(grid.vertices) or len(mesh.edges) != len(grid.edges):
-        build_cage(mesh, grid)
-    else:
-        mesh.vertices.foreach_set("co", np.asarray(grid.vertices, dtype=np.float32).ravel())
-        mesh.update()
+    mesh.vertices.foreach_set("co", np.asarray(vertices, dtype=np.float32).ravel())
+    mesh.update()
 
 
 def read_floats(mesh, name: str) -> np.ndarray | None:

@@ -13,20 +13,15 @@ from .common import USER_ERRORS, fail, poll_droplet
 
 def selected_grid_indices(drop, cage) -> np.ndarray:
     """(i, j) grid indices of the selected control-grid vertices; the polar apex stands for its whole row."""
-    grid = engine_link.droplet().control_grid(drop)
-    chosen = mesh_io.cage_selection(cage)
-    if len(cage.data.vertices) != len(grid.vertices):
+    eng = engine_link.droplet()
+    chosen = mesh_io.cage_selection(cage)  # first: it takes in unsaved Edit Mode changes
+    if len(cage.data.vertices) != len(eng.control_grid_vertices(drop)):
         raise InputError(f"the control grid {cage.name!r} no longer matches its droplet (vertices were "
-                         "added or "
-                         "deleted); undo that, or Reset")
+                         "added or deleted); undo that, or Reset")
     if chosen.size == 0:
         raise InputError("kind 'Selected Points': select control-grid vertices first (Tab into Edit Mode "
                          f"on {cage.name!r})")
-    index = grid.grid_index[chosen]
-    if drop.layout == "polar" and np.any(index[:, 0] == 0):  # the apex vertex is the whole collapsed row
-        n = drop.shape[1]
-        index = np.concatenate([index[index[:, 0] != 0], np.stack([np.zeros(n, int), np.arange(n)], axis=-1)])
-    return index
+    return eng.grid_indices(drop, chosen)
 
 
 def perturbed(op, obj, drop):
