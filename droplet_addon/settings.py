@@ -9,10 +9,6 @@ from __future__ import annotations
 import math
 
 from . import engine_link, limits
-from .limits import InputError
-
-_METHODS = {"DEFAULT": "default", "SEED": "seed"}
-
 
 def physics_changes(obj) -> dict:
     """The solver-facing physics from the object's settings, checked (names and ranges in errors)."""
@@ -24,7 +20,7 @@ def physics_changes(obj) -> dict:
 
 def solver_options(obj) -> dict:
     s = obj.droplet
-    return {"method": _METHODS[s.method],
+    return {"method": s.method.lower(),
             "tol": float(limits.check_range("tolerance", s.tolerance, limits.TOLERANCE)),
             "max_steps": int(limits.check_range("max_steps", s.max_steps, limits.MAX_STEPS))}
 
@@ -35,15 +31,9 @@ def with_settings(obj, drop):
 
 
 def make_solver(obj, drop):
-    """The engine stepper for ``drop`` with the object's solver settings; clear errors for the rest."""
-    eng = engine_link.droplet()
+    """The engine stepper for ``drop`` with the object's solver settings."""
     options = solver_options(obj)
-    method = options.pop("method")
-    try:
-        return eng.make_solver(drop, method, **options)
-    except (ImportError, NotImplementedError) as exc:
-        raise InputError(f"method: the {method!r} solver is not available in this engine yet ({exc}); "
-                         "use the Equilibrium method") from None
+    return engine_link.droplet().make_solver(drop, options.pop("method"), **options)
 
 
 def adopt_physics(obj, drop) -> None:

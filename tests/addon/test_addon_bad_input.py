@@ -174,15 +174,15 @@ def test_export_into_a_missing_folder_is_reported(bpy, tmp_path):
         bpy.ops.droplet.export_nurbs(filepath=str(tmp_path / "no" / "such" / "dir" / "x.json"))
 
 
-def test_seed_method_runs_or_says_it_is_not_there_yet(bpy):
+def test_seed_method_relaxes_towards_the_hemisphere(bpy):
     obj = create(bpy, grid=12)
     bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.05, width=0.3)
-    before = snapshot(obj)
-    try:
-        result = bpy.ops.droplet.relax(method="SEED", max_steps=50)
-    except RuntimeError as exc:
-        assert "method: the 'seed' solver is not available" in str(exc)
-        unchanged(obj, before)
-    else:
-        assert result == {"FINISHED"} and obj.droplet.steps > 0
-        assert abs(obj.droplet.volume_rel_error) < 1e-6
+    assert bpy.ops.droplet.relax(method="SEED", max_steps=50) == {"FINISHED"}
+    s = obj.droplet
+    assert s.method == "SEED" and s.steps > 0
+    rows = json.loads(s.history)
+    assert max(abs(r["volume_rel_error"]) for r in rows) < 1e-9 and abs(s.volume_rel_error) < 1e-9
+    # step 1 restores the volume the bump added (the angle drops below 90); the seed method's moves
+    # then bring it back towards the pinned hemisphere's 90 degrees
+    first = rows[0]["contact_angle_deg"]
+    assert abs(s.contact_angle - 90.0) < abs(first - 90.0) - 0.5, (first, s.contact_angle)
