@@ -25,11 +25,11 @@ def history(obj) -> list[dict]:
 
 
 def append_history(obj, records) -> None:
-    """Append solver step records, numbering them on from the droplet's step count."""
+    """Append solver step records (engine StepRecords), numbering them on from the droplet's step count."""
     rows = history(obj)
     offset = obj.droplet.steps
     for rec in records:
-        row = rec.as_dict() if hasattr(rec, "as_dict") else dict(rec)
+        row = rec.as_dict()
         row["step"] = offset + int(row["step"])
         rows.append(row)
     obj.droplet.history = json.dumps(rows)
