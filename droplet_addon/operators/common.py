@@ -8,6 +8,7 @@ from __future__ import annotations
 from .. import running, store
 from ..engine_link import EngineUnavailable
 from ..limits import InputError
+from ..properties import solver_properties
 
 USER_ERRORS = (InputError, EngineUnavailable, ValueError)
 
@@ -55,7 +56,7 @@ class SolverProperties:
     A property the caller set (a script argument, the redo panel) is written to the object; any
     other takes the object's value, so the redo panel shows what was used.
     """
-    SOLVER_FIELDS = ("method", "contact_line", "young_angle", "gravity", "tolerance", "max_steps")
+    SOLVER_FIELDS = tuple(solver_properties())
 
     def sync_settings(self, obj) -> None:
         settings = obj.droplet
