@@ -21,6 +21,7 @@ class FakeStepper:
     def __init__(self, clock, cost, total, max_steps=100):
         self.clock, self.cost, self.total, self.max_steps = clock, cost, total, max_steps
         self.steps, self.done, self.state, self.message = 0, False, 0, "running"
+        self.history = []
 
     def step(self):
         self.clock.t += self.cost
@@ -28,8 +29,9 @@ class FakeStepper:
         self.state = self.steps
         if self.steps >= self.total:
             self.done, self.message = True, "converged"
-        return {"step": self.steps, "energy": 1.0 / self.steps, "volume_rel_error": 0.0,
-                "contact_angle_deg": 90.0}
+        self.history.append({"step": self.steps, "energy": 1.0 / self.steps, "volume_rel_error": 0.0,
+                             "contact_angle_deg": 90.0})
+        return self.history[-1]
 
 
 def session(cost, total, display=0.0, budget=0.030, max_steps=100):
@@ -56,7 +58,7 @@ def test_display_time_is_reserved_in_the_next_tick():
     s, _ = session(cost=0.007, total=1000, display=0.005)
     first, second = s.tick(), s.tick()
     assert (first.steps, second.steps) == (4, 3)
-    assert second.display_time_s == pytest.approx(0.005)
+    assert s.budget.reserve_s == pytest.approx(0.005)
 
 
 def test_a_step_longer_than_the_budget_still_advances_one_per_tick():
@@ -71,7 +73,8 @@ def test_run_stops_at_done_and_progress_reaches_one():
         reports.append(s.tick())
         progress.append(s.progress)
     assert sum(r.steps for r in reports) == 45 and reports[-1].done
-    assert s.stepper.steps == 45 and len(s.records) == 45
+    assert s.stepper.steps == 45
+    assert [rec["step"] for r in reports for rec in r.records] == list(range(1, 46))  # each tick its own
     assert all(b >= a for a, b in zip(progress, progress[1:])) and progress[-1] == 1.0
     assert s.tick().steps == 0  # a finished session does nothing
 
@@ -111,7 +114,7 @@ def test_session_reproduces_a_plain_run_bit_for_bit():
     assert s.stepper.steps == plain.steps and s.stepper.converged == plain.converged
     assert ticks > 1  # it really was sliced
     np.testing.assert_array_equal(s.stepper.state.points, plain.state.points)
-    assert [r.energy for r in s.records] == [r.energy for r in plain.history]
+    assert [r.energy for r in s.stepper.history] == [r.energy for r in plain.history]
 
 
 def test_status_text_shows_step_energy_volume_error_and_angle():

@@ -19,10 +19,10 @@ from .common import USER_ERRORS, SolverProperties, fail, poll_droplet
 TIMER_INTERVAL_S = 1.0 / 60.0
 
 
-def commit(obj, solver, steps_taken) -> None:
-    """Store the solver's final state, the step records of this run and the statistics on the object."""
+def commit(obj, solver) -> None:
+    """Store the solver's final state, its step records and the statistics on the object."""
     store.save(obj, solver.state)
-    records.append_history(obj, steps_taken)
+    records.append_history(obj, solver.history)
     records.record_stats(obj, solver.diagnostics, converged=solver.converged, message=solver.message)
 
 
@@ -41,7 +41,7 @@ def advance_synchronously(op, context, advance):
         solver = solver_for(obj)
         bake.clear(obj)
         advance(solver)
-        commit(obj, solver, solver.history)
+        commit(obj, solver)
         display.show(obj, solver.state)
     except USER_ERRORS as exc:
         return None, fail(op, exc)
@@ -143,7 +143,7 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
             return {"RUNNING_MODAL"}
         solver = self._session.stepper
         try:
-            commit(obj, solver, self._session.records)
+            commit(obj, solver)
         except USER_ERRORS as exc:
             self._session.cancel()
             self._finish(context)

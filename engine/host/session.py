@@ -50,16 +50,16 @@ class TickBudget:
 
 @dataclass
 class TickReport:
-    """What one tick did."""
+    """What one tick did: how many steps, their records, and whether the run is over."""
     steps: int
     records: list = field(default_factory=list)
-    step_time_s: float = 0.0
-    display_time_s: float = 0.0
     done: bool = False
 
 
 class RelaxSession:
-    """Runs ``stepper`` (the engine's solver interface) in ticks; cancel restores the snapshot."""
+    """Runs ``stepper`` (the engine's solver interface: ``step()``, ``done``, ``state``, ``steps``,
+    ``max_steps``, ``message`` and ``history``, its records so far) in ticks; cancel restores the
+    snapshot."""
 
     def __init__(self, stepper, show: Callable[[Any], None], capture: Callable[[], Any],
                  restore: Callable[[Any], None], budget_s: float = DEFAULT_BUDGET_S,
@@ -70,8 +70,6 @@ class RelaxSession:
         self.budget = TickBudget(budget_s, clock)
         self.clock = clock
         self.snapshot = capture()
-        self.records: list = []
-        self.ticks = 0
         self.cancelled = False
 
     @property
@@ -88,24 +86,20 @@ class RelaxSession:
     def _step(self) -> bool:
         if self.stepper.done:
             return False
-        record = self.stepper.step()
-        if record is not None:
-            self.records.append(record)
+        self.stepper.step()
         return True
 
     def tick(self) -> TickReport:
         """One timer tick: steps within the budget, then one display update of the new state."""
         if self.done:
             return TickReport(0, [], done=True)
-        before = len(self.records)
-        steps, spent = self.budget.run(self._step)
+        before = len(self.stepper.history)
+        steps, _ = self.budget.run(self._step)
         t0 = self.clock()
         if steps:
             self.show(self.stepper.state)
-        shown = self.clock() - t0
-        self.budget.reserve_s = shown
-        self.ticks += 1
-        return TickReport(steps, self.records[before:], spent, shown, self.stepper.done)
+        self.budget.reserve_s = self.clock() - t0
+        return TickReport(steps, self.stepper.history[before:], self.stepper.done)
 
     def cancel(self) -> None:
         """Stop and hand the snapshot back to the host: everything as before the run."""
@@ -113,7 +107,8 @@ class RelaxSession:
         self.restore(self.snapshot)
 
     def status(self) -> str:
-        return status_text(self.records[-1] if self.records else None, self.stepper.steps,
+        history = self.stepper.history
+        return status_text(history[-1] if history else None, self.stepper.steps,
                            self.stepper.max_steps, self.stepper.message if self.stepper.done else None)
 
 
