@@ -3,8 +3,9 @@
 Attributes on the surface mesh (point domain, one value per vertex):
 - ``curvature``: FLOAT_COLOR, the diverging colour map of the chosen curvature (the contract);
 - ``curvature_mean``, ``curvature_gaussian``: FLOAT, the raw values (for Geometry Nodes, shaders).
-Principal curvatures for the colours are recovered from these two (k = H +- sqrt(H^2 - K)), so
-switching the colour settings needs no engine call. All writes use ``foreach_set`` on float32
+Each write colours the field the settings ask for straight from the tessellation (k1 and k2
+included); a change of the colour settings recolours from the stored H and K attributes
+(k = H +- sqrt(H^2 - K)), with no engine call. All writes use ``foreach_set`` on float32
 arrays: a 64 x 64 droplet's mesh and colours take about a millisecond.
 """
 from __future__ import annotations
@@ -16,7 +17,6 @@ from . import engine_link
 COLOR_ATTRIBUTE = "curvature"
 MEAN_ATTRIBUTE = "curvature_mean"
 GAUSSIAN_ATTRIBUTE = "curvature_gaussian"
-_KINDS = {"MEAN": "mean", "GAUSSIAN": "gaussian", "K1": "k1", "K2": "k2"}
 
 
 # ----------------------------------------------------------------- topology
@@ -77,11 +77,10 @@ def write_surface(obj, smesh) -> None:
         build_surface(mesh, smesh)
     else:
         mesh.vertices.foreach_set("co", np.asarray(smesh.vertices, dtype=np.float32).ravel())
-    _attribute(mesh, MEAN_ATTRIBUTE, "FLOAT").data.foreach_set("value", np.asarray(smesh.mean,
-                                                                                   dtype=np.float32))
-    _attribute(mesh, GAUSSIAN_ATTRIBUTE, "FLOAT").data.foreach_set(
-        "value", np.asarray(smesh.gaussian, dtype=np.float32))
-    recolor(obj, smesh.mean, smesh.gaussian, update=False)
+    for name, values in ((MEAN_ATTRIBUTE, smesh.mean), (GAUSSIAN_ATTRIBUTE, smesh.gaussian)):
+        _attribute(mesh, name, "FLOAT").data.foreach_set("value", np.asarray(values, dtype=np.float32))
+    fields = {"MEAN": smesh.mean, "GAUSSIAN": smesh.gaussian, "K1": smesh.k1, "K2": smesh.k2}
+    _write_colors(obj, fields[obj.droplet.curvature_kind])
     mesh.update()
 
 
@@ -113,21 +112,25 @@ def field_for(kind: str, mean: np.ndarray, gaussian: np.ndarray) -> np.ndarray:
     return k1 if kind == "K1" else k2
 
 
-def recolor(obj, mean=None, gaussian=None, update: bool = True) -> None:
-    """Recompute the ``curvature`` colours and the legend from the raw attributes (or given arrays)."""
+def recolor(obj) -> None:
+    """After a colour-settings change: the ``curvature`` colours and the legend from the stored raw
+    attributes."""
+    mesh = obj.data
+    mean = read_floats(mesh, MEAN_ATTRIBUTE)
+    gaussian = read_floats(mesh, GAUSSIAN_ATTRIBUTE)
+    if mean is None or gaussian is None:
+        return  # nothing to colour yet
+    _write_colors(obj, field_for(obj.droplet.curvature_kind, mean, gaussian))
+    mesh.update()
+
+
+def _write_colors(obj, values) -> None:
+    """The ``curvature`` colours of ``values`` (the shown field) and the legend, with the settings' range."""
     mesh = obj.data
     settings = obj.droplet
-    if mean is None:
-        mean = read_floats(mesh, MEAN_ATTRIBUTE)
-    if gaussian is None:
-        gaussian = read_floats(mesh, GAUSSIAN_ATTRIBUTE)
-    if mean is None or gaussian is None or len(mean) != len(mesh.vertices):
-        return  # nothing to colour yet
-    host = engine_link.host()
-    values = field_for(settings.curvature_kind, mean, gaussian)
     mode = settings.range_mode.lower()
     fixed = (settings.range_low, settings.range_high) if mode == "fixed" else None
-    rgba, legend = host.curvature_colors(values, _KINDS[settings.curvature_kind], mode, fixed)
+    rgba, legend = engine_link.host().curvature_colors(values, settings.curvature_kind.lower(), mode, fixed)
     attr = _attribute(mesh, COLOR_ATTRIBUTE, "FLOAT_COLOR")
     attr.data.foreach_set("color", rgba.ravel())
     _make_active_color(mesh, attr)
@@ -135,8 +138,6 @@ def recolor(obj, mean=None, gaussian=None, update: bool = True) -> None:
     settings.legend_low, settings.legend_center, settings.legend_high = legend.low, legend.center, legend.high
     colors = legend.colors
     settings.color_low, settings.color_center, settings.color_high = colors[0], colors[1], colors[2]
-    if update:
-        mesh.update()
 
 
 def _make_active_color(mesh, attr) -> None:

@@ -68,6 +68,20 @@ def test_automatic_legend_is_the_range_of_the_shown_curvature(bpy, kind):
     assert np.all(np.diff(c[warm][order][:, 2]) <= 1e-3)
 
 
+@pytest.mark.parametrize("kind", ["K1", "K2"])
+def test_a_step_colours_the_principal_curvature_of_its_new_shape(bpy, kind):
+    obj = perturbed(bpy)
+    obj.droplet.curvature_kind = kind
+    before = obj.droplet.legend_high
+    assert bpy.ops.droplet.step() == {"FINISHED"}  # colours written with the tessellation's k1, k2
+    values = field(obj, kind)                      # ... and recomputed here from the stored H and K
+    s = obj.droplet
+    assert s.legend_kind == kind.lower() and s.legend_high != before
+    lo, hi = auto_range(values)
+    assert (s.legend_low, s.legend_high) == (pytest.approx(lo, rel=1e-5), pytest.approx(hi, rel=1e-5))
+    assert s.legend_center == pytest.approx(values.mean(), rel=1e-5)
+
+
 def test_fixed_range_is_shown_and_saturates(bpy):
     obj = perturbed(bpy)
     s = obj.droplet
