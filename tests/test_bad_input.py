@@ -216,7 +216,7 @@ def test_every_public_function_has_a_case():
     import engine.loft
     import engine.nurbs
     import engine.nurbs.primitives
-    sources = inspect.getsource(inspect.getmodule(test_every_public_function_has_a_case))
+    sources = "\n".join(inspect.getsource(call) for call, _ in CASES)  # the case lambdas only
     public = set(engine.nurbs.__all__) | set(engine.loft.__all__) | set(engine.geometry.__all__)
     public |= {n for n, f in vars(engine.grids).items() if inspect.isfunction(f) and not n.startswith("_")
                and f.__module__ == "engine.grids"}

@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from reference_solutions import cap_angle_deg, cap_height
+from reference_solutions import cap_angle_deg, cap_height, free_cap_minimiser, young_laplace_free
 
 REQUIRED = ("volume", "volume_rel_error", "energy", "apex_height", "base_radius", "contact_angle_deg",
             "mean_curvature", "steps", "converged", "wall_s")
@@ -45,13 +45,32 @@ def test_json_summary_of_a_pinned_cap(tmp_path):
 def test_free_line_without_base_radius_starts_from_the_hemisphere_of_the_volume():
     proc = relax("--contact-line", "free", "--volume", "1", "--young-angle", "60", "--json")
     result = json.loads(proc.stdout.strip().splitlines()[-1])
-    assert abs(result["base_radius"]["mean"] - 0.997458) < 1e-4
-    assert abs(result["energy"] - 2.604699) < 1e-5
+    ref = free_cap_minimiser(1.0, 60.0)
+    assert abs(result["base_radius"]["mean"] / ref["a"] - 1) < 1e-4
+    assert abs(result["apex_height"] / ref["h"] - 1) < 1e-4
+    assert abs(result["energy"] - ref["E"]) < 1e-5
+    assert abs(result["contact_angle_deg"]["mean"] - 60.0) < 0.05
 
 
 def test_readable_summary_without_json():
-    proc = relax("--contact-line", "pinned", "--volume", "2.0943951", "--grid", "16")
-    assert "contact angle" in proc.stdout and "converged" in proc.stdout
+    proc = relax("--contact-line", "pinned", "--volume", repr(2 * math.pi / 3), "--grid", "16")
+    lines = {line.split()[0]: line.split() for line in proc.stdout.splitlines() if line.strip()}
+    assert lines["converged:"]
+    assert abs(float(lines["apex"][2]) - 1.0) < 1e-4  # "apex height  h": the hemisphere of radius 1
+    angle = lines["contact"]  # "contact angle   mean X  min Y  max Z deg"
+    assert all(abs(float(angle[i]) - 90.0) < 0.05 for i in (3, 5, 7))
+
+
+def test_gravity_and_dome_from_the_command_line():
+    ref = young_laplace_free(4.18879, 90.0, 1.0)
+    result = json.loads(relax("--contact-line", "free", "--volume", "4.18879", "--gravity", "1", "--perturb",
+                              "0.03", "--json").stdout.strip().splitlines()[-1])
+    assert result["converged"] and abs(result["apex_height"] / ref["h"] - 1) < 5e-4
+    assert abs(result["base_radius"]["mean"] / ref["a"] - 1) < 5e-4
+    dome = json.loads(relax("--shape", "dome", "--grid", "12", "--contact-line", "pinned", "--volume", "1.5",
+                            "--json").stdout.strip().splitlines()[-1])
+    assert dome["converged"] and abs(dome["volume_rel_error"]) < 1e-9
+    assert abs(dome["base_radius"]["max"] / dome["base_radius"]["min"] - math.sqrt(2)) < 0.05  # the square
 
 
 def test_seed_method_runs_from_the_command_line():

@@ -31,6 +31,7 @@ def test_caps_above_ninety_degrees_overhang_their_base():
 
 
 def test_diagnostic_volume_equals_the_surface_volume():
+    """Two separate quadratures of the same integral (the energy model's and NurbsSurface's)."""
     drop = bump_perturbation(spherical_cap(20), 0.1, 0.3)
     assert abs(diagnose(drop).volume - drop.surface.volume()) < 1e-13
 
@@ -54,8 +55,8 @@ def test_perturbation_moves_along_the_normal_and_relofts_through_the_points():
     moved = move_selected(drop, [(10, 3)], 0.05)
     delta = moved.points - drop.points
     assert np.count_nonzero(np.linalg.norm(delta, axis=-1)) == 1
-    n = drop.surface.normal(drop.params[0][10], drop.params[1][3])
-    assert np.allclose(delta[10, 3], 0.05 * n)
+    p = drop.points[10, 3]
+    assert np.allclose(delta[10, 3], 0.05 * p / np.linalg.norm(p), atol=1e-5)  # the sphere's normal
     u, v = moved.params
     assert np.allclose(moved.surface.evaluate(u[:, None], v[None, :]), moved.points, atol=1e-12)
 
@@ -111,17 +112,25 @@ def test_nurbs_export_round_trip():
     assert np.allclose(again.evaluate_grid(u, v), surface.evaluate_grid(u, v), atol=1e-14)
 
 
-def test_resampling_restores_the_target_spacing_and_keeps_a_pinned_line():
-    drop = spherical_cap(20)
-    skewed = drop.with_points(drop.points * np.array([1.0, 1.0, 1.0]))
-    rng = np.random.default_rng(0)
-    shifted = skewed.points.copy()
-    shifted[1:-1] += 0.002 * rng.normal(size=shifted[1:-1].shape)  # jitter the interior points
-    jittered = drop.with_points(shifted)
+def test_resampling_puts_points_back_at_their_target_angles_on_the_surface():
+    """A hemisphere sampled at skewed polar angles: the resampled points lie on the unit sphere (to
+    the interpolation error) at the target polar angles, and a pinned line keeps its points."""
     from engine.droplet import grid_quality
-    again = resample(jittered)
-    assert grid_quality(again) < grid_quality(jittered) / 3
+    from engine.droplet.model import Droplet, Physics
+    from engine.grids import polar_angles, spherical_cap_polar_grid
+    m = n = 20
+    target, phi = polar_angles(m, n)
+    skewed = spherical_cap_polar_grid(m, n, 1.0, np.pi / 2, s=target ** 1.4, phi=phi)
+    drop = Droplet(skewed, "polar", 3, Physics(volume=2 * np.pi / 3))
+    again = resample(drop)
+    radius = np.linalg.norm(again.points, axis=-1)
+    assert np.abs(radius - 1).max() < 1e-4
+    polar = np.arctan2(np.hypot(again.points[..., 0], again.points[..., 1]), again.points[..., 2])
+    step = np.diff(target).min() * np.pi / 2
+    assert np.abs(polar - (np.pi / 2) * target[:, None]).max() < 0.02 * step
+    assert grid_quality(again) < 0.02 < grid_quality(drop)
     assert np.array_equal(again.points[drop.contact_mask], drop.points[drop.contact_mask])
+    assert abs(again.surface.volume() / drop.surface.volume() - 1) < 1e-4
 
 
 @pytest.mark.parametrize("bad, word", [

@@ -22,6 +22,8 @@ def test_seed_method_lowers_the_contact_angle_and_energy_at_constant_volume():
     assert theta_cap < after.contact_angle_deg["mean"] < before.contact_angle_deg["mean"] - 5.0
     assert after.energy < before.energy
     assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-9
+    # towards a spherical cap: the curvature spread over the points it moves (its residual) halves
+    assert solver.history[-1].residual < solver.history[0].residual / 1.8
     # the pinned line is where it was
     mask = start.contact_mask
     assert np.allclose(solver.state.points[mask], start.points[mask], atol=1e-15)
@@ -38,8 +40,12 @@ def test_default_method_beats_the_seed_method_on_the_same_start():
 
 
 def test_gaussian_driver_runs_and_seed_refuses_a_free_line():
-    solver = make_solver(half_spheroid(), "seed", driver="gaussian", max_steps=50).run()
-    assert solver.steps == 50 and np.isfinite(solver.history[-1].energy)
+    """The report's Gaussian driver holds the volume and lowers the energy here, although a uniform
+    Gaussian curvature is no equilibrium (its spread of K need not fall)."""
+    solver = make_solver(half_spheroid(), "seed", driver="gaussian", max_steps=200).run()
+    assert solver.steps == 200
+    assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-9
+    assert solver.history[-1].energy < solver.start.energy
     with pytest.raises(ValueError, match="pinned"):
         make_solver(spherical_cap(12, contact_line="free"), "seed")
     with pytest.raises(ValueError, match="driver"):

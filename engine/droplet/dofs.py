@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ..geometry.fundamental_forms import unit
+from ..geometry.fundamental_forms import tangent_frame, unit
 from .model import Droplet
 
 
@@ -51,23 +51,47 @@ def motion_directions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
     return directions, np.ones(droplet.shape, dtype=bool)
 
 
+def flatten_apex_ring(P: np.ndarray) -> np.ndarray:
+    """Control points with the first ring of a polar grid moved into one plane through the apex.
+
+    The surface's tangents at a collapsed apex are combinations of (P[1, l] - P[0]): only if those
+    lie in one plane has the apex a tangent plane; otherwise it is the tip of a cone, where the
+    mean curvature grows like 1 / distance. The plane is the least-squares one through the apex.
+    """
+    P = np.array(P)
+    r = P[1] - P[0, 0]
+    normal = np.linalg.svd(r, full_matrices=False)[2][-1]
+    P[1] -= np.outer(r @ normal, normal)
+    return P
+
+
 class NormalDofs:
-    """The unknowns w of the solver and their map to control-point displacements."""
+    """The unknowns w of the solver and their map to control-point displacements.
+
+    Each control point has one primitive unknown along ``directions`` (``index`` gives which; -1 for
+    a fixed point). On a polar grid the apex row is one primitive unknown, and the first ring moves
+    along the apex normal as a plane through the apex: its n primitive unknowns are the apex offset
+    plus two tilts, so the apex keeps a tangent plane (no cone). ``T`` maps the solver's unknowns to
+    the primitive ones; ``M`` = (primitive motion) T maps them to control-point displacements.
+    """
 
     def __init__(self, droplet: Droplet):
         m, n = droplet.shape
         directions, movable = motion_directions(droplet)
         index = -np.ones((m, n), dtype=int)
         order = np.flatnonzero(movable.ravel())
+        reduce = None
         if droplet.layout == "polar":
             apex_dir = unit(directions[0].mean(axis=0))
-            directions[0] = apex_dir
-            rest = order[order >= n]
+            directions[0] = directions[1] = apex_dir
+            rest = order[order >= 2 * n]
             index[0] = 0
-            index.ravel()[rest] = 1 + np.arange(rest.size)
+            index[1] = 1 + np.arange(n)
+            index.ravel()[rest] = 1 + n + np.arange(rest.size)
+            reduce = self._apex_plane(droplet.control_points, apex_dir, n, rest.size)
         else:
             index.ravel()[order] = np.arange(order.size)
-        self.size = int(index.max()) + 1
+        self.primitive_size = int(index.max()) + 1
         self.index = index
         self.directions = directions
         rows, cols, vals = [], [], []
@@ -77,10 +101,24 @@ class NormalDofs:
             rows.append(3 * live + c)
             cols.append(flat_index[live])
             vals.append(directions.reshape(-1, 3)[live, c])
-        self.M = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                               shape=(3 * m * n, self.size))
+        primitive = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                                  shape=(3 * m * n, self.primitive_size))
+        self.T = sp.identity(self.primitive_size, format="csr") if reduce is None else reduce
+        self.size = self.T.shape[1]
+        self.M = (primitive @ self.T).tocsr()
         self.MT = self.M.T.tocsr()
 
+    @staticmethod
+    def _apex_plane(P: np.ndarray, normal: np.ndarray, n: int, others: int) -> sp.csr_matrix:
+        """T for a polar grid: unknowns (apex offset, tilt 1, tilt 2, the others); primitive unknowns
+        (apex, ring 1 x n, the others). Ring point l moves by offset + (e_k . r_l) tilt_k."""
+        e1, e2 = tangent_frame(normal)
+        r = P[1] - P[0, 0]
+        ring = np.arange(1, n + 1)
+        rows = np.concatenate([[0], ring, ring, ring, 1 + n + np.arange(others)])
+        cols = np.concatenate([[0], np.zeros(n, int), np.ones(n, int), np.full(n, 2), 3 + np.arange(others)])
+        vals = np.concatenate([[1.0], np.ones(n), r @ e1, r @ e2, np.ones(others)])
+        return sp.csr_matrix((vals, (rows, cols)), shape=(1 + n + others, 3 + others))
     def displacement(self, w: np.ndarray, shape: tuple) -> np.ndarray:
         """Control-point displacement (m, n, 3) for unknowns w."""
         return (self.M @ w).reshape(shape)

@@ -69,13 +69,14 @@ class MetricAssembler:
         # dof-level pattern: merge rows and columns of the same unknown (the polar apex), drop fixed ones
         dof = dofs.index.ravel()
         self._live = (dof[self._cp_rows] >= 0) & (dof[self._cp_cols] >= 0)
-        dkey = dof[self._cp_rows[self._live]].astype(np.int64) * dofs.size + dof[self._cp_cols[self._live]]
+        n = dofs.primitive_size
+        dkey = dof[self._cp_rows[self._live]].astype(np.int64) * n + dof[self._cp_cols[self._live]]
         dpairs, self._slot_dof = np.unique(dkey, return_inverse=True)
-        self._n = dofs.size
-        self._dof_rows, self._dof_cols = dpairs // dofs.size, dpairs % dofs.size
+        self._n = n
+        self._dof_rows, self._dof_cols = dpairs // n, dpairs % n
 
     def fits(self, droplet: Droplet, dofs: NormalDofs) -> bool:
-        return droplet.lofter is self.lofter and dofs.size == self._n
+        return droplet.lofter is self.lofter and dofs.primitive_size == self._n
 
     def assemble(self, droplet: Droplet, dofs: NormalDofs) -> sp.csc_matrix:
         ng, k, Su, Sv = self.ng, self.k, self.Su, self.Sv
@@ -110,7 +111,8 @@ class MetricAssembler:
         r, c = self._cp_rows[self._live], self._cp_cols[self._live]
         weighted = Kcp[self._live] * np.einsum("ij,ij->i", dirs[r], dirs[c])
         Kdof = np.bincount(self._slot_dof, weights=weighted, minlength=self._dof_rows.size)
-        return sp.csc_matrix((Kdof, (self._dof_rows, self._dof_cols)), shape=(self._n, self._n))
+        K = sp.csr_matrix((Kdof, (self._dof_rows, self._dof_cols)), shape=(self._n, self._n))
+        return (dofs.T.T @ K @ dofs.T).tocsc()  # primitive unknowns -> the solver's
 
 
 def sobolev_metric(droplet: Droplet, dofs: NormalDofs, points_per_span: int | None = None) -> sp.csc_matrix:

@@ -23,7 +23,7 @@ from collections import deque
 
 import numpy as np
 
-from ..dofs import NormalDofs
+from ..dofs import NormalDofs, flatten_apex_ring
 from ..energy import EnergyModel, Evaluation, Fields, VolumeLine, solve_cubic_nearest
 from ..model import Droplet
 from ..preconditioner import Metric, MetricAssembler
@@ -76,11 +76,19 @@ class EquilibriumSolver(Stepper):
 
     # -------------------------------------------------------------- state
     def _adopt(self, droplet: Droplet) -> None:
-        """Start from a droplet (at creation and after a resample); its lofting may be new."""
+        """Start from a droplet (at creation and after a resample); its lofting may be new.
+
+        On a polar grid the first ring of control points is first put into one plane through the
+        apex (``dofs.flatten_apex_ring``): the unknowns keep it there, so the apex is no cone tip.
+        """
         if getattr(self, "model", None) is None or droplet.lofter is not self.state.lofter:
             self.model = EnergyModel(droplet, self.points_per_span)
         self.state = droplet
-        self.P = np.ascontiguousarray(droplet.control_points)
+        P = droplet.control_points
+        if droplet.layout == "polar":
+            P = flatten_apex_ring(P)
+            self._set_points(P)
+        self.P = np.ascontiguousarray(P)
         self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE)
 
     def _rebase(self, metric: bool = True) -> None:
@@ -120,9 +128,13 @@ class EquilibriumSolver(Stepper):
         return solve_cubic_nearest(coeffs, self.state.physics.volume)
 
     def _set_state(self, P: np.ndarray, fields: Fields, w: np.ndarray, ev: Evaluation | None = None) -> None:
-        """Adopt control points P: the data points are the surface at the frozen parameters, A_u P A_v^T."""
+        """Adopt control points P with their fields, unknowns and evaluation."""
         self.P, self.fields, self.w = P, fields, w
         self.eval = ev if ev is not None else self.model.evaluate(P, self.state.physics, fields=fields)
+        self._set_points(P)
+
+    def _set_points(self, P: np.ndarray) -> None:
+        """The state's data points from control points P: the surface at the frozen parameters, A_u P A_v^T."""
         lofter = self.state.lofter
         nu, nv = P.shape[:2]
         rows = (lofter.collocation_u.matrix @ P.reshape(nu, -1)).reshape(nu, nv, 3)
