@@ -157,7 +157,9 @@ class DROPLET_PT_display(_NeedsDroplet, bpy.types.Panel):
             col = layout.column(align=True)
             col.prop(s, "range_low")
             col.prop(s, "range_high")
-        layout.prop(s, "resolution")
+        row = layout.row()
+        row.enabled = running.session_of(obj) is None  # a cancelled run restores the mesh it had
+        row.prop(s, "resolution")
         cage = store.cage_of(obj)
         if cage is not None:
             layout.prop(cage, "hide_viewport", text="Hide Control Grid")

@@ -51,7 +51,9 @@ KIND_ITEMS = [
     ("K2", "Principal k2", "The smaller principal curvature"),
 ]
 RANGE_ITEMS = [
-    ("AUTO", "Automatic", "Blue at the minimum, white at the mean, red at the maximum of the shown field"),
+    ("AUTO", "Automatic", "Blue at the 2nd percentile, white at the mean, red at the 98th percentile of the "
+                          "shown field (a few spikes do not wash out the rest), widened to at least +-0.1 % "
+                          "of the mean"),
     ("FIXED", "Fixed", "Blue at Low, red at High (white at the mean); values outside saturate"),
 ]
 ROLE_ITEMS = [
@@ -61,11 +63,31 @@ ROLE_ITEMS = [
 ]
 
 
+def _surface(settings):
+    """The droplet surface object these settings belong to, else None (a control grid, a scene)."""
+    obj = settings.id_data
+    return obj if isinstance(obj, bpy.types.Object) and settings.role == "SURFACE" else None
+
+
 def _recolor(self, context) -> None:
     from . import mesh_io  # late: avoids an import cycle at registration
-    obj = self.id_data
-    if isinstance(obj, bpy.types.Object) and self.role == "SURFACE":
+    obj = _surface(self)
+    if obj is not None:
         mesh_io.recolor(obj)
+
+
+def _reshow(self, context) -> None:
+    """A new mesh resolution: tessellate the droplet again (not under a running relaxation, whose
+    cancel restores the mesh it had; the panel greys the field out meanwhile)."""
+    from . import display, running, store  # late: avoids an import cycle at registration
+    from .operators.common import USER_ERRORS
+    obj = _surface(self)
+    if obj is None or running.session_of(obj) is not None:
+        return
+    try:
+        display.show(obj, store.load(obj))
+    except USER_ERRORS as exc:  # no operator to report to: the Run panel shows the message
+        self.message = str(exc)
 
 
 def create_properties() -> dict:
@@ -175,7 +197,7 @@ class DropletSettings(bpy.types.PropertyGroup):
                             description="Per-step records of all relaxations since creation or reset (JSON)")
     # display
     resolution: IntProperty(name="Resolution", default=0, soft_min=limits.RESOLUTION[0],
-                            soft_max=limits.RESOLUTION[1],
+                            soft_max=limits.RESOLUTION[1], update=_reshow,
                             description="Mesh samples per grid interval, 0 to 16 (0: automatic, about 96 per "
                                         "direction and at least 2)")
     curvature_kind: EnumProperty(name="Curvature", items=KIND_ITEMS, default="MEAN", update=_recolor,

@@ -129,3 +129,18 @@ def test_a_128_grid_is_created(bpy):
     obj = create(bpy, grid=128)
     assert np.asarray(json.loads(obj.droplet.state)["points"]).shape == (128, 128, 3)
     np.testing.assert_allclose(np.linalg.norm(vertices(obj), axis=1), 1.0, atol=1e-6)
+
+
+def test_a_new_resolution_retessellates_at_once(bpy):
+    obj = create(bpy, grid=12)
+    state = obj.droplet.state
+    for res in (2, 5):
+        obj.droplet.resolution = res
+        # polar tessellation: rows u = (m - 1) res + 1 (the apex row is one vertex), n res azimuths
+        assert len(obj.data.vertices) == 1 + (12 - 1) * res * 12 * res
+        np.testing.assert_allclose(np.linalg.norm(vertices(obj), axis=1), 1.0, atol=2e-3)  # still the sphere
+    assert obj.droplet.state == state                                 # only the display changed
+    before = vertices(obj)
+    obj.droplet.resolution = 40                                       # past the limit: said, nothing changed
+    assert "resolution must lie in [1, 16], got 40" in obj.droplet.message
+    np.testing.assert_array_equal(vertices(obj), before)
