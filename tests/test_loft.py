@@ -241,7 +241,8 @@ def test_hemisphere_mean_curvature_everywhere(hemisphere):
 def test_hemisphere_apex_normal(hemisphere):
     v = np.linspace(0, 1, 17)
     for n in (hemisphere.normal(np.zeros_like(v), v), hemisphere.normal_grid([0.0], v)[0]):
-        np.testing.assert_allclose(n, np.broadcast_to([0.0, 0.0, 1.0], n.shape), rtol=0, atol=1e-5)
+        # one normal at the apex point (not one per direction), vertical by the grid's symmetry
+        np.testing.assert_allclose(n, np.broadcast_to([0.0, 0.0, 1.0], n.shape), rtol=0, atol=1e-12)
     # and outward (along the position) everywhere else
     u = np.linspace(0.01, 1, 50)
     x, n = hemisphere.evaluate_grid(u, v), hemisphere.normal_grid(u, v)
@@ -256,7 +257,7 @@ def test_apex_stays_collapsed_at_high_degree():
     assert "u0" in s.collapsed_edges
     np.testing.assert_array_equal(s.control_points[0], np.broadcast_to(pts[0, 0], s.control_points[0].shape))
     v = np.linspace(0, 1, 9)
-    np.testing.assert_allclose(s.normal(np.zeros_like(v), v), np.broadcast_to([0.0, 0.0, 1.0], (9, 3)), atol=1e-6)
+    np.testing.assert_allclose(s.normal(np.zeros_like(v), v), np.broadcast_to([0.0, 0.0, 1.0], (9, 3)), atol=1e-12)
     assert np.abs(s.curvature(np.array([0.0, 1e-4, 1e-2]), 0.3).mean - 1).max() < 1e-4
 
 

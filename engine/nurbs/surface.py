@@ -324,16 +324,32 @@ class NurbsSurface:
 
         On an edge u = const that collapses to a point, Sv vanishes identically there and
         Sv ~ (u - u_edge) Suv nearby, so Su x Sv / |Su x Sv| tends to +-(Su x Suv) normalised;
-        likewise (Suv x Sv) on a collapsed v edge. The sign keeps the orientation of Su x Sv.
+        likewise (Suv x Sv) on a collapsed v edge. The sign keeps the orientation of Su x Sv. The
+        point itself gets one normal, the mean of those limits over the directions leaving it
+        (:meth:`_edge_normal`): exact where the surface has a tangent plane there, and for an
+        interpolant whose apex is a very flat cone still a single answer, not one per direction.
         """
         n = _cross(D[1, 0], D[0, 1])
         for edge, mask in self._edge_masks(u, v).items():
-            if not mask.any():
-                continue
-            sign = 1.0 if edge.endswith("0") else -1.0
-            limit = _cross(D[1, 0], D[1, 1]) if edge[0] == "u" else _cross(D[1, 1], D[0, 1])
-            n = np.where(mask, sign * limit, n)
+            if mask.any():
+                n = np.where(mask, self._edge_normal(edge).reshape((3,) + (1,) * mask.ndim), n)
         return _unit(n)
+
+    def _edge_normal(self, edge: str) -> np.ndarray:
+        """The unit normal at the point a collapsed edge maps to (cached: surfaces are immutable)."""
+        cache = self.__dict__.setdefault("_edge_normals", {})
+        if edge not in cache:
+            along_u = edge[0] == "u"
+            lo, hi = self.domain_v if along_u else self.domain_u
+            s = np.linspace(lo, hi, _SECTION_SAMPLES, endpoint=False) + 0.5 * (hi - lo) / _SECTION_SAMPLES
+            fixed = np.full_like(s, (self.domain_u if along_u else self.domain_v)[0 if edge.endswith("0") else 1])
+            d = self.derivatives(fixed, s, 1) if along_u else self.derivatives(s, fixed, 1)
+            su, sv, suv = d[:, 1, 0], d[:, 0, 1], d[:, 1, 1]
+            limit = np.cross(su, suv) if along_u else np.cross(suv, sv)
+            limit /= np.linalg.norm(limit, axis=1, keepdims=True)
+            mean = limit.mean(axis=0) * (1.0 if edge.endswith("0") else -1.0)
+            cache[edge] = mean / np.linalg.norm(mean)
+        return cache[edge]
 
     def _pairs(self, pairs) -> frozenset:
         """Add Suv when a collapsed edge needs it for its limit normal."""
