@@ -166,3 +166,17 @@ def test_tessellator_fits_only_its_own_lofting():
     assert not tess.fits(other)
     with pytest.raises(ValueError, match="lofting"):
         tess.update(other)
+
+
+def test_bump_has_its_amplitude_at_the_centre_and_its_width():
+    """amplitude * exp(-d^2 / (2 width^2)) along the normal: on the unit hemisphere the radius grows by
+    exactly that (the normal is radial)."""
+    drop = spherical_cap(24)
+    centre = drop.points[12, 5]
+    moved = bump_perturbation(drop, 0.03, 0.2, centre)
+    d = np.linalg.norm(drop.points - centre, axis=-1)
+    grown = np.linalg.norm(moved.points, axis=-1) - np.linalg.norm(drop.points, axis=-1)
+    interior = ~drop.contact_mask & ~(np.arange(24)[:, None] == 0)
+    expected = 0.03 * np.exp(-0.5 * d ** 2 / 0.2 ** 2)
+    assert abs(grown[12, 5] - 0.03) < 1e-5
+    assert np.abs(grown[interior] - expected[interior]).max() < 1e-5
