@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import importlib
 
-INSTALL_HINT = ("install scipy into Blender's Python, e.g. run blender --python-expr "
+INSTALL_HINT = ("install scipy into Blender's Python, e.g. run blender --background --python-expr "
                 "\"import subprocess, sys; "
                 "subprocess.check_call([sys.executable, '-m', 'pip', 'install', 'scipy'])\" "
                 "(on Debian/Ubuntu: apt install python3-scipy)")
@@ -19,6 +19,7 @@ class EngineUnavailable(RuntimeError):
 
 
 _cache: dict = {}
+_failed: dict[str, str] = {}  # name -> message: a failed import is not retried on every panel redraw
 
 
 def _package() -> str:
@@ -26,13 +27,18 @@ def _package() -> str:
 
 
 def load(name: str = "droplet"):
-    """``engine.<name>`` imported relatively from the package that ships the add-on."""
-    if name not in _cache:
+    """``engine.<name>`` imported relatively from the package that ships the add-on.
+
+    A failed import is remembered for the rest of the session (restart Blender after installing scipy).
+    """
+    if name not in _cache and name not in _failed:
         try:
             _cache[name] = importlib.import_module(f"{_package()}.engine.{name}")
         except ImportError as exc:
-            raise EngineUnavailable(f"Droplet needs scipy, which this Blender's Python lacks ({exc}); "
-                                    f"{INSTALL_HINT}") from None
+            _failed[name] = (f"Droplet needs scipy, which this Blender's Python lacks ({exc}); "
+                             f"{INSTALL_HINT}, then restart Blender")
+    if name in _failed:
+        raise EngineUnavailable(_failed[name])
     return _cache[name]
 
 

@@ -116,3 +116,38 @@ def test_addon_limits_mirror_the_engine(addon):
 def test_the_zip_under_test_is_the_built_one(profile):
     installed = profile / "extensions" / "user_default" / "droplet" / "droplet_addon" / "store.py"
     assert installed.read_bytes() == zipfile.ZipFile(extension_zip()).read("droplet_addon/store.py")
+
+
+def test_without_scipy_the_addon_loads_and_says_what_to_do_once(profile):
+    """A Blender whose Python lacks scipy (hidden here): the add-on registers, the message names the
+    command to run, and the failed import is not retried on every panel redraw."""
+    code = (
+        "import sys; sys.path.insert(0, %r)\n"
+        "sys.modules['scipy'] = None  # import scipy now raises ImportError, as without the package\n"
+        "from pathlib import Path\n"
+        "from addon_build.install import enable\n"
+        "root = enable(Path(%r)).__name__\n"
+        "import bpy, importlib\n"
+        "link = sys.modules[root + '.droplet_addon.engine_link']\n"
+        "tries = []\n"
+        "real = importlib.import_module\n"
+        "link.importlib = type('counting', (), {'import_module': staticmethod("
+        "lambda name: tries.append(name) or real(name))})\n"
+        "messages = [link.problem() for _ in range(5)]\n"
+        "print('TRIES', len(tries))\n"
+        "print('SAME', len(set(messages)))\n"
+        "print('MESSAGE', messages[0])\n"
+        "bpy.ops.wm.read_homefile(use_empty=True)\n"
+        "try:\n"
+        "    bpy.ops.droplet.create()\n"
+        "except RuntimeError as exc:\n"
+        "    print('CREATE', str(exc).splitlines()[-1])\n"
+    ) % (str(ROOT), str(profile))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd="/")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    lines = dict(line.split(" ", 1) for line in proc.stdout.splitlines()
+                 if line.startswith(("TRIES", "SAME", "MESSAGE", "CREATE")))
+    assert lines["TRIES"] == "1" and lines["SAME"] == "1"
+    message = lines["MESSAGE"]
+    assert message.startswith("Droplet needs scipy") and "blender --background --python-expr" in message
+    assert "Droplet needs scipy" in lines["CREATE"]
