@@ -5,10 +5,12 @@ change them; the operators' poll() greys out what does not apply (no droplet, a 
 """
 from __future__ import annotations
 
+import textwrap
+
 import bpy
 
 from . import bake, engine_link, running, store
-from .properties import create_properties, perturb_properties
+from .properties import create_properties, draw_create_options, draw_perturb_options, perturb_properties
 
 
 class _DropletPanel:
@@ -41,18 +43,10 @@ class DROPLET_PT_create(_DropletPanel, bpy.types.Panel):
         if problem:
             box = layout.box()
             box.alert = True
-            for line in _wrap(problem, 40):
+            for line in textwrap.wrap(problem, 40):
                 box.label(text=line)
         tool = context.scene.droplet_tool
-        layout.use_property_split = True
-        layout.use_property_decorate = False
-        col = layout.column()
-        for name in ("shape", "grid", "degree", "size_by", "base_radius"):
-            col.prop(tool, name)
-        if tool.size_by == "VOLUME":
-            col.prop(tool, "volume")
-        elif tool.size_by == "ANGLE":
-            col.prop(tool, "contact_angle")
+        draw_create_options(layout, tool)
         op = layout.operator("droplet.create", icon="MESH_UVSPHERE")
         for name in create_properties():
             setattr(op, name, getattr(tool, name))
@@ -65,20 +59,7 @@ class DROPLET_PT_perturb(_NeedsDroplet, bpy.types.Panel):
     def draw(self, context):
         layout = self.layout
         tool = context.scene.droplet_tool
-        layout.use_property_split = True
-        layout.use_property_decorate = False
-        layout.prop(tool, "perturb_kind")
-        kind = tool.perturb_kind
-        if kind != "MOVED":
-            layout.prop(tool, "perturb_amplitude")
-        if kind == "BUMP":
-            layout.prop(tool, "perturb_width")
-        elif kind == "RANDOM":
-            layout.prop(tool, "perturb_count")
-            layout.prop(tool, "perturb_seed")
-        else:
-            layout.label(text="Tab into the control grid, select" + (" and move" if kind == "MOVED" else "")
-                         + " vertices", icon="INFO")
+        draw_perturb_options(layout, tool, prefix="perturb_")
         op = layout.operator("droplet.perturb", icon="MOD_NOISE")
         for name in perturb_properties():
             setattr(op, name, getattr(tool, "perturb_" + name))
@@ -183,17 +164,6 @@ class DROPLET_PT_export(_NeedsDroplet, bpy.types.Panel):
         col = self.layout.column(align=True)
         col.operator("droplet.export_history", icon="EXPORT")
         col.operator("droplet.export_nurbs", icon="EXPORT")
-
-
-def _wrap(text: str, width: int) -> list[str]:
-    words, lines, line = text.split(), [], ""
-    for word in words:
-        if len(line) + len(word) + 1 > width and line:
-            lines.append(line)
-            line = word
-        else:
-            line = f"{line} {word}".strip()
-    return lines + ([line] if line else [])
 
 
 CLASSES = (DROPLET_PT_create, DROPLET_PT_perturb, DROPLET_PT_physics, DROPLET_PT_run, DROPLET_PT_display,

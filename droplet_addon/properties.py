@@ -160,6 +160,42 @@ def solver_properties() -> dict:
     }
 
 
+def draw_create_options(layout, owner) -> None:
+    """The create options of ``owner`` (Scene.droplet_tool or a droplet.create operator), those that
+    apply to its size_by."""
+    _split(layout)
+    col = layout.column()
+    for name in ("shape", "grid", "degree", "size_by", "base_radius"):
+        col.prop(owner, name)
+    if owner.size_by == "VOLUME":
+        col.prop(owner, "volume")
+    elif owner.size_by == "ANGLE":
+        col.prop(owner, "contact_angle")
+
+
+def draw_perturb_options(layout, owner, prefix: str = "") -> None:
+    """The perturbation options of ``owner`` that apply to its kind (``prefix``: "perturb_" on
+    Scene.droplet_tool, none on a droplet.perturb operator)."""
+    _split(layout)
+    kind = getattr(owner, prefix + "kind")
+    layout.prop(owner, prefix + "kind")
+    if kind != "MOVED":
+        layout.prop(owner, prefix + "amplitude")
+    if kind == "BUMP":
+        layout.prop(owner, prefix + "width")
+    elif kind == "RANDOM":
+        layout.prop(owner, prefix + "count")
+        layout.prop(owner, prefix + "seed")
+    else:
+        layout.label(text="Tab into the control grid, select" + (" and move" if kind == "MOVED" else "")
+                     + " vertices", icon="INFO")
+
+
+def _split(layout) -> None:
+    layout.use_property_split = True
+    layout.use_property_decorate = False
+
+
 def add_properties(cls, *factories, prefix: str = "") -> type:
     """Give ``cls`` the properties the factories make (fresh ones per class)."""
     annotations = cls.__dict__.get("__annotations__", {})

@@ -1,11 +1,12 @@
-"""What every droplet operator shares: finding the droplet, greying out, reporting errors.
+"""What every droplet operator shares: finding the droplet, greying out, reporting errors, adopting
+a new state.
 
 Errors a user can cause (bad values, a damaged stored state, no scipy) become one clear ERROR
 report and a cancelled operator; from a script, bpy.ops raises RuntimeError with that message.
 """
 from __future__ import annotations
 
-from .. import running, store
+from .. import bake, display, engine_link, records, running, store
 from ..engine_link import EngineUnavailable
 from ..limits import InputError
 from ..properties import solver_properties
@@ -50,13 +51,27 @@ def fail(op, exc: BaseException) -> set[str]:
     return {"CANCELLED"}
 
 
+def adopt(obj, drop, message: str) -> None:
+    """Make ``drop`` the droplet's state (create, perturb, reset): remove a stale bake, store and show
+    it, and record its statistics as not converged with ``message``."""
+    bake.clear(obj)
+    store.save(obj, drop)
+    display.show(obj, drop)
+    records.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False, message=message)
+
+
 class SolverProperties:
-    """Mixin: sync operator properties with the droplet's settings.
+    """Mixin of the operators that run the solver (relax, step, bake): their poll, and operator
+    properties synced with the droplet's settings.
 
     A property the caller set (a script argument, the redo panel) is written to the object; any
     other takes the object's value, so the redo panel shows what was used.
     """
     SOLVER_FIELDS = tuple(solver_properties())
+
+    @classmethod
+    def poll(cls, context):
+        return poll_droplet(cls, context)
 
     def sync_settings(self, obj) -> None:
         settings = obj.droplet

@@ -5,10 +5,10 @@ import uuid
 
 import bpy
 
-from .. import display, engine_link, limits, material, mesh_io, records, settings, store
+from .. import display, engine_link, limits, material, settings
 from ..limits import InputError
-from ..properties import add_properties, create_properties
-from .common import USER_ERRORS, fail, set_poll_message
+from ..properties import add_properties, create_properties, draw_create_options
+from .common import USER_ERRORS, adopt, fail, set_poll_message
 
 
 def build_droplet(op):
@@ -20,16 +20,16 @@ def build_droplet(op):
         raise InputError(f"degree must be at most grid - 1 = {grid - 1} for a {grid} x {grid} grid, "
                          f"got {degree}")
     radius = limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)")
+    volume = (limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
+              if op.size_by == "VOLUME" else None)
     if op.shape == "DOME":
         if op.size_by == "ANGLE":
             raise InputError("size_by: a quartic dome is sized by its half width and volume (or height), "
                              "not by a contact angle")
-        volume = (limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
-                  if op.size_by == "VOLUME" else None)
         return eng.quartic_dome(grid=grid, degree=degree, half_width=radius, volume=volume)
     kwargs = {"base_radius": radius}
     if op.size_by == "VOLUME":
-        kwargs["volume"] = limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
+        kwargs["volume"] = volume
     elif op.size_by == "ANGLE":
         kwargs["contact_angle"] = limits.check_angle("contact_angle", op.contact_angle,
                                                      limits.CONTACT_ANGLE_DEG)
@@ -40,7 +40,6 @@ def build_droplet(op):
 
 def new_droplet_objects(context, drop, name: str = "Droplet"):
     """Link a surface object and its control grid (a child) into the active collection; return the surface."""
-    eng = engine_link.droplet()
     collection = context.collection or context.scene.collection
     obj = bpy.data.objects.new(name, bpy.data.meshes.new(name))
     cage = bpy.data.objects.new(f"{name} Grid", bpy.data.meshes.new(f"{name} Grid"))
@@ -56,11 +55,8 @@ def new_droplet_objects(context, drop, name: str = "Droplet"):
     s.role, s.uid, s.partner = "SURFACE", uuid.uuid4().hex, cage
     cage.droplet.role, cage.droplet.uid, cage.droplet.partner = "CAGE", s.uid, obj
     settings.adopt_physics(obj, drop)
-    store.save(obj, drop)
+    adopt(obj, drop, "created")  # display.show builds both meshes: they have no vertices yet
     s.start_state = s.state
-    mesh_io.build_cage(cage.data, eng.control_grid(drop))
-    display.show(obj, drop)
-    records.record_stats(obj, eng.diagnose(drop), converged=False, message="created")
     return obj
 
 
@@ -95,14 +91,7 @@ class DROPLET_OT_create(bpy.types.Operator):
         return {"FINISHED"}
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        for name in ("shape", "grid", "degree", "size_by", "base_radius"):
-            layout.prop(self, name)
-        if self.size_by == "VOLUME":
-            layout.prop(self, "volume")
-        elif self.size_by == "ANGLE":
-            layout.prop(self, "contact_angle")
+        draw_create_options(self.layout, self)
 
 
 add_properties(DROPLET_OT_create, create_properties)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import bpy
 import numpy as np
 
-from .. import bake, display, engine_link, limits, mesh_io, records, store
+from .. import engine_link, limits, mesh_io, store
 from ..limits import InputError
-from ..properties import add_properties, perturb_properties
-from .common import USER_ERRORS, fail, poll_droplet
+from ..properties import add_properties, draw_perturb_options, perturb_properties
+from .common import USER_ERRORS, adopt, fail, poll_droplet
 
 
 def selected_grid_indices(drop, cage) -> np.ndarray:
@@ -62,11 +62,7 @@ class DROPLET_OT_perturb(bpy.types.Operator):
             drop = perturbed(self, obj, store.load(obj))
             if edit:  # write the re-lofted grid to the mesh, not to a stale Edit Mode copy
                 bpy.ops.object.mode_set(mode="OBJECT")
-            bake.clear(obj)
-            store.save(obj, drop)
-            display.show(obj, drop)
-            records.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False,
-                               message=f"perturbed ({self.kind.lower()})")
+            adopt(obj, drop, f"perturbed ({self.kind.lower()})")
         except USER_ERRORS as exc:
             return fail(self, exc)
         finally:
@@ -75,16 +71,7 @@ class DROPLET_OT_perturb(bpy.types.Operator):
         return {"FINISHED"}
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.prop(self, "kind")
-        if self.kind != "MOVED":
-            layout.prop(self, "amplitude")
-        if self.kind == "BUMP":
-            layout.prop(self, "width")
-        if self.kind == "RANDOM":
-            layout.prop(self, "count")
-            layout.prop(self, "seed")
+        draw_perturb_options(self.layout, self)
 
 
 add_properties(DROPLET_OT_perturb, perturb_properties)

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import bpy
 
-from .. import bake, display, engine_link, records, store
-from .common import USER_ERRORS, fail, poll_droplet_where
+from .. import store
+from .common import USER_ERRORS, adopt, fail, poll_droplet_where
 
 
 class DROPLET_OT_reset(bpy.types.Operator):
@@ -22,13 +22,9 @@ class DROPLET_OT_reset(bpy.types.Operator):
         obj = store.active_droplet(context)
         try:
             drop = store.load_start(obj)
-            bake.clear(obj)
-            store.save(obj, drop)
             obj.droplet.history = ""
             obj.droplet.steps = 0
-            display.show(obj, drop)
-            records.record_stats(obj, engine_link.droplet().diagnose(drop), converged=False,
-                                 message="reset to start")
+            adopt(obj, drop, "reset to start")
         except USER_ERRORS as exc:
             return fail(self, exc)
         return {"FINISHED"}

@@ -151,3 +151,45 @@ def test_without_scipy_the_addon_loads_and_says_what_to_do_once(profile):
     message = lines["MESSAGE"]
     assert message.startswith("Droplet needs scipy") and "blender --background --python-expr" in message
     assert "Droplet needs scipy" in lines["CREATE"]
+
+
+class RecordingLayout:
+    """Stands in for a UILayout: records which properties of which owner get drawn."""
+
+    def __init__(self):
+        self.drawn = []
+
+    def column(self, **_):
+        return self
+
+    def prop(self, owner, name, **_):
+        self.drawn.append((owner, name))
+
+    def label(self, **_):
+        pass
+
+
+@pytest.mark.parametrize("case", ["HEMISPHERE", "VOLUME", "ANGLE", "RANDOM", "BUMP", "SELECTED", "MOVED"])
+def test_panel_and_redo_panel_draw_the_options_that_apply(addon, bpy, case):
+    """The sidebar (Scene.droplet_tool, perturb_ names) and the redo panels (operator properties) draw
+    through one function each: every drawn name exists on both, and only the options that apply."""
+    props = importlib.import_module(f"{addon.__name__}.droplet_addon.properties")
+    tool = bpy.context.scene.droplet_tool
+    create = case in ("HEMISPHERE", "VOLUME", "ANGLE")
+    op_name = "create" if create else "perturb"
+    operator_props = set(getattr(bpy.ops.droplet, op_name).get_rna_type().properties.keys())
+    prefix = "" if create else "perturb_"
+    setattr(tool, prefix + ("size_by" if create else "kind"), case)
+    layout = RecordingLayout()
+    if create:
+        props.draw_create_options(layout, tool)
+    else:
+        props.draw_perturb_options(layout, tool, prefix=prefix)
+    names = [name[len(prefix):] for owner, name in layout.drawn]
+    assert all(owner == tool for owner, _ in layout.drawn)
+    assert set(names) <= operator_props and all(prefix + n in tool.bl_rna.properties for n in names)
+    expected = {"HEMISPHERE": set(), "VOLUME": {"volume"}, "ANGLE": {"contact_angle"},
+                "RANDOM": {"amplitude", "count", "seed"}, "BUMP": {"amplitude", "width"},
+                "SELECTED": {"amplitude"}, "MOVED": set()}[case]
+    base = {"shape", "grid", "degree", "size_by", "base_radius"} if create else {"kind"}
+    assert set(names) == base | expected
