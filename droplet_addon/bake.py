@@ -66,9 +66,9 @@ def _fcurves(action):
 
 def read(obj) -> dict | None:
     """The bake as plain data (None without one): names, vertex arrays and the frame range."""
-    keys = obj.data.shape_keys
-    if keys is None or not len(keys.key_blocks):
+    if not has_bake(obj):
         return None
+    keys = obj.data.shape_keys
     frames, names = [], []
     for block in keys.key_blocks:
         co = np.empty(len(block.data) * 3, dtype=np.float32)

@@ -21,11 +21,29 @@ def _write(path: str, text: str) -> Path:
     return target
 
 
-class DROPLET_OT_export_history(bpy.types.Operator, ExportHelper):
+class _DropletExport(ExportHelper):
+    """Mixin: write ``contents(obj)`` of the active droplet to the chosen file and say what was written."""
+    bl_options = {"REGISTER"}
+
+    def contents(self, obj) -> tuple[str, str]:
+        """(file text, what it is for the report)."""
+        raise NotImplementedError
+
+    def execute(self, context):
+        obj = store.active_droplet(context)
+        try:
+            text, what = self.contents(obj)
+            path = _write(self.filepath, text)
+        except (*USER_ERRORS, OSError) as exc:
+            return fail(self, exc)
+        self.report({"INFO"}, f"Wrote {what} to {path}")
+        return {"FINISHED"}
+
+
+class DROPLET_OT_export_history(_DropletExport, bpy.types.Operator):
     """Export the relaxation history (one CSV row per solver step: energy, volume, contact angle, ...)"""
     bl_idname = "droplet.export_history"
     bl_label = "Export History (CSV)"
-    bl_options = {"REGISTER"}
     filename_ext = ".csv"
     filter_glob: StringProperty(default="*.csv", options={"HIDDEN"})
 
@@ -34,15 +52,9 @@ class DROPLET_OT_export_history(bpy.types.Operator, ExportHelper):
         return poll_droplet_where(cls, context, lambda obj: obj.droplet.steps > 0,
                                   "No history yet: relax or step the droplet first", idle=False)
 
-    def execute(self, context):
-        obj = store.active_droplet(context)
-        try:
-            rows = records.history(obj)
-            path = _write(self.filepath, engine_link.host().history_csv(rows))
-        except (*USER_ERRORS, OSError) as exc:
-            return fail(self, exc)
-        self.report({"INFO"}, f"Wrote {len(rows)} steps to {path}")
-        return {"FINISHED"}
+    def contents(self, obj):
+        rows = records.history(obj)
+        return engine_link.host().history_csv(rows), f"{len(rows)} steps"
 
 
 def nurbs_document(obj, drop) -> dict:
@@ -59,11 +71,10 @@ def nurbs_document(obj, drop) -> dict:
     }
 
 
-class DROPLET_OT_export_nurbs(bpy.types.Operator, ExportHelper):
+class DROPLET_OT_export_nurbs(_DropletExport, bpy.types.Operator):
     """Export the droplet's NURBS surface (control points, weights, knots, degrees) as JSON"""
     bl_idname = "droplet.export_nurbs"
     bl_label = "Export NURBS (JSON)"
-    bl_options = {"REGISTER"}
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json", options={"HIDDEN"})
 
@@ -71,12 +82,5 @@ class DROPLET_OT_export_nurbs(bpy.types.Operator, ExportHelper):
     def poll(cls, context):
         return poll_droplet(cls, context, idle=False)
 
-    def execute(self, context):
-        obj = store.active_droplet(context)
-        try:
-            doc = nurbs_document(obj, store.load(obj))
-            path = _write(self.filepath, json.dumps(doc))
-        except (*USER_ERRORS, OSError) as exc:
-            return fail(self, exc)
-        self.report({"INFO"}, f"Wrote the NURBS surface of {obj.name!r} to {path}")
-        return {"FINISHED"}
+    def contents(self, obj):
+        return json.dumps(nurbs_document(obj, store.load(obj))), f"the NURBS surface of {obj.name!r}"

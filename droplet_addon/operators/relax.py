@@ -14,7 +14,7 @@ from bpy.props import FloatProperty
 
 from .. import bake, display, engine_link, records, running, settings, snapshot, store
 from ..properties import add_properties, solver_properties
-from .common import USER_ERRORS, SolverProperties, fail, poll_droplet
+from .common import USER_ERRORS, SolverProperties, fail
 
 TIMER_INTERVAL_S = 1.0 / 60.0
 
@@ -24,6 +24,12 @@ def commit(obj, solver) -> None:
     store.save(obj, solver.state)
     records.append_history(obj, solver.history)
     records.record_stats(obj, solver.diagnostics, converged=solver.converged, message=solver.message)
+
+
+def report_outcome(op, obj, solver) -> None:
+    """INFO if the run converged, else WARNING: the solver's message and its step count."""
+    op.report({"INFO"} if solver.converged else {"WARNING"},
+              f"{obj.name}: {solver.message} after {solver.steps} steps")
 
 
 def solver_for(obj):
@@ -58,17 +64,12 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
                              options={"SKIP_SAVE"},
                              description="Milliseconds of solver work per timer tick in an interactive run")
 
-    @classmethod
-    def poll(cls, context):
-        return poll_droplet(cls, context)
-
     # --------------------------------------------------------------- synchronous (scripts)
     def execute(self, context):
         obj, solver = advance_synchronously(self, context, lambda s: s.run())
         if obj is None:
             return solver
-        self.report({"INFO"} if solver.converged else {"WARNING"}, f"{obj.name}: {solver.message} "
-                    f"after {solver.steps} steps")
+        report_outcome(self, obj, solver)
         return {"FINISHED"}
 
     # --------------------------------------------------------------- modal (the panel)
@@ -111,8 +112,7 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
 
     def modal(self, context, event):
         if event.type in {"ESC", "RIGHTMOUSE"} and event.value == "PRESS":
-            self._session.cancel()
-            self._finish(context)
+            self._abort(context)
             self.report({"INFO"}, "Relaxation cancelled: the droplet is as it was before")
             return {"CANCELLED"}
         if event.type == "Z" and (event.ctrl or event.oskey):
@@ -127,8 +127,7 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
         try:
             tick = self._session.tick()
         except USER_ERRORS as exc:
-            self._session.cancel()
-            self._finish(context)
+            self._abort(context)
             return fail(self, exc)
         if tick.records:
             rec = tick.records[-1]
@@ -145,12 +144,10 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
         try:
             commit(obj, solver)
         except USER_ERRORS as exc:
-            self._session.cancel()
-            self._finish(context)
+            self._abort(context)
             return fail(self, exc)
         self._finish(context)
-        self.report({"INFO"} if solver.converged else {"WARNING"},
-                    f"{obj.name}: {solver.message} after {solver.steps} steps")
+        report_outcome(self, obj, solver)
         return {"FINISHED"}
 
     def _status(self, context, text) -> None:
@@ -166,9 +163,13 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
         self._status(context, None)
         display.redraw(context)
 
-    def cancel(self, context):  # Blender ends the modal run (window closed, file loaded)
+    def _abort(self, context) -> None:
+        """End the run and put back what was there before it."""
         self._session.cancel()
         self._finish(context)
+
+    def cancel(self, context):  # Blender ends the modal run (window closed, file loaded)
+        self._abort(context)
 
 
 class DROPLET_OT_step(SolverProperties, bpy.types.Operator):
@@ -176,10 +177,6 @@ class DROPLET_OT_step(SolverProperties, bpy.types.Operator):
     bl_idname = "droplet.step"
     bl_label = "Single Step"
     bl_options = {"REGISTER", "UNDO"}
-
-    @classmethod
-    def poll(cls, context):
-        return poll_droplet(cls, context)
 
     def execute(self, context):
         obj, solver = advance_synchronously(self, context, lambda s: s.step())

@@ -6,7 +6,7 @@ import numpy as np
 from bpy.props import IntProperty
 
 from .. import bake, store
-from .common import USER_ERRORS, SolverProperties, fail, poll_droplet, poll_droplet_where
+from .common import USER_ERRORS, SolverProperties, fail, poll_droplet_where
 from ..properties import add_properties, solver_properties
 from .relax import solver_for
 
@@ -30,33 +30,25 @@ class DROPLET_OT_bake(SolverProperties, bpy.types.Operator):
     frames_per_key: IntProperty(name="Frames per Key", default=4, min=1, max=1000,
                                 description="Timeline frames between two recorded states")
 
-    @classmethod
-    def poll(cls, context):
-        return poll_droplet(cls, context)
-
     def execute(self, context):
         obj = store.active_droplet(context)
+        scene = context.scene
         try:
             self.sync_settings(obj)
-            start = store.load(obj)
             solver = solver_for(obj)
-            states = [start]  # key 0 is what the user sees now (the solver first restores the volume)
+            states = [store.load(obj)]  # key 0: what the user sees now (the solver first restores the volume)
             solver.run(callback=lambda s: states.append(s.state))
             chosen = pick(len(states), self.max_keys)
-            frames = []
-            for index in chosen:
-                frames.append(store.tessellator(obj, states[index]).update(states[index]).vertices)
-            names = [f"{bake.KEY_PREFIX}step {index}" for index in chosen]
-            start = context.scene.frame_start
-            bake.write(obj, frames, names, start, self.frames_per_key)
+            frames = [store.tessellator(obj, states[i]).update(states[i]).vertices for i in chosen]
+            names = [f"{bake.KEY_PREFIX}step {i}" for i in chosen]
+            bake.write(obj, frames, names, scene.frame_start, self.frames_per_key)
         except USER_ERRORS as exc:
             return fail(self, exc)
-        last = start + self.frames_per_key * (len(frames) - 1)
-        context.scene.frame_end = max(context.scene.frame_end,
-                                      last) if last > start else context.scene.frame_end
-        self.report({"INFO"},
-                    f"Baked {len(frames)} shape keys of {solver.steps} steps on frames {start}-{last} "
-                              f"({solver.message})")
+        first = scene.frame_start
+        last = first + self.frames_per_key * (len(frames) - 1)
+        scene.frame_end = max(scene.frame_end, last)  # the timeline plays the whole bake
+        self.report({"INFO"}, f"Baked {len(frames)} shape keys of {solver.steps} steps on frames "
+                              f"{first}-{last} ({solver.message})")
         return {"FINISHED"}
 
 
