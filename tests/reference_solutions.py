@@ -3,7 +3,7 @@
 - spherical caps from their closed forms (droplet-physics notes);
 - the free-line cap that minimises E over the cap family at fixed volume (scipy minimise_scalar);
 - the axisymmetric Young-Laplace (Bashforth-Adams) profile with gravity, by shooting on the apex
-  curvature with scipy's solve_ivp and brentq.
+  curvature with scipy's solve_ivp and brentq; pinned on a given base, by brentq on the angle.
 """
 from __future__ import annotations
 
@@ -73,3 +73,16 @@ def young_laplace_free(V: float, young_deg: float, G: float) -> dict:
     # exact self-check (vertical force balance) from the notes
     assert abs(vol - (np.pi * x * x * (2 / b + z) - 2 * np.pi * x * np.sin(theta))) < 1e-8 * vol
     return {"h": z * lc, "a": x * lc}
+
+
+def young_laplace_pinned(V: float, a0: float, G: float,
+                         bracket_deg: tuple[float, float] = (10.0, 170.0)) -> dict:
+    """Sessile drop of volume V with gravity G pinned on a base of radius a0: its contact angle
+    (degrees), height and base radius.
+
+    The pinned drop is the free-line drop whose Young angle gives that base: at fixed V the base
+    radius of young_laplace_free falls monotonically with the angle, so brentq on the angle finds it.
+    """
+    theta = brentq(lambda t: young_laplace_free(V, t, G)["a"] - a0, *bracket_deg, xtol=1e-10)
+    sol = young_laplace_free(V, theta, G)
+    return {"theta": theta, "h": sol["h"], "a": sol["a"]}

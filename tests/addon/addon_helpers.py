@@ -4,12 +4,22 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
+
+
+def reference_solutions():
+    """tests/reference_solutions.py (shared with the engine tests). Import it inside a test, after the
+    bpy fixture: under bpy 5.2 scipy comes from the extension's bundled wheel, on sys.path only then."""
+    if str(ROOT / "tests") not in sys.path:
+        sys.path.insert(0, str(ROOT / "tests"))
+    import reference_solutions
+    return reference_solutions
 
 
 def extension_zip() -> Path:

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from addon_helpers import ROOT
+from addon_helpers import ROOT, reference_solutions
 
 pytestmark = pytest.mark.bpy
 
@@ -35,7 +35,7 @@ def test_writes_the_four_files_and_prints_where(example_run):
     assert "Traceback" not in proc.stderr
 
 
-def test_summary_and_history_agree(example_run):
+def test_summary_and_history_agree(example_run, bpy):
     _, out = example_run
     summary = json.loads((out / "summary.json").read_text())
     rows = list(csv.DictReader((out / "history.csv").open()))
@@ -44,8 +44,12 @@ def test_summary_and_history_agree(example_run):
     assert abs(d["volume_rel_error"]) < 1e-9 and d["volume"] == pytest.approx(2 * np.pi / 3, rel=1e-9)
     assert float(rows[-1]["energy"]) == pytest.approx(d["energy"], rel=1e-9)
     assert summary["addon"] == "bl_ext.user_default.droplet"  # the installed extension, not the sources
-    # pinned unit base under gravity G = 3: lower than the hemisphere, contact angle above 90
-    assert d["apex_height"] < 0.95 and d["contact_angle_deg"]["mean"] > 95
+    # the hemisphere's volume pinned on its unit base under gravity G = 3: h = 0.85470, theta = 115.362
+    settings = summary["settings"]
+    assert (settings["gravity"], settings["base_radius"], settings["contact_line"]) == (3.0, 1.0, "pinned")
+    ref = reference_solutions().young_laplace_pinned(2 * np.pi / 3, 1.0, 3.0)
+    assert d["apex_height"] == pytest.approx(ref["h"], rel=5e-4)
+    assert d["contact_angle_deg"]["mean"] == pytest.approx(ref["theta"], abs=0.05)
 
 
 def test_the_picture_shows_blue_and_red(example_run, bpy):

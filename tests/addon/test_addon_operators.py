@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from addon_helpers import activate, cage, cap_height, create, points, state, vertices
+from addon_helpers import activate, cage, cap_height, create, points, reference_solutions, state, vertices
 
 pytestmark = pytest.mark.bpy
 
@@ -121,12 +121,15 @@ def test_relax_free_line_settles_at_the_young_angle(bpy):
     assert state(obj)["physics"]["contact_line"] == "free"
 
 
-def test_relax_with_gravity_flattens_the_droplet(bpy):
+def test_relax_with_gravity_matches_the_pinned_young_laplace_drop(bpy):
     obj = create(bpy, grid=20)
     assert bpy.ops.droplet.relax(gravity=5.0) == {"FINISHED"}
     assert state(obj)["physics"]["gravity"] == 5.0 and obj.droplet.gravity == 5.0
-    assert obj.droplet.apex_height < 0.97                    # pinned base, same volume, lower apex
-    assert abs(obj.droplet.volume_rel_error) < 1e-9
+    assert obj.droplet.converged and abs(obj.droplet.volume_rel_error) < 1e-9
+    # the unit base stays pinned, the hemisphere's volume is kept: h = 0.78699, theta = 130.625 degrees
+    ref = reference_solutions().young_laplace_pinned(2 * math.pi / 3, 1.0, 5.0)
+    assert obj.droplet.apex_height == pytest.approx(ref["h"], rel=5e-4)
+    assert obj.droplet.contact_angle == pytest.approx(ref["theta"], abs=0.05)
 
 
 def test_relax_invoke_default_runs_to_the_end_without_a_window(bpy):
