@@ -14,6 +14,7 @@ the same way in the repository's layout and in the installed package.
 from __future__ import annotations
 
 import ast
+import fnmatch
 import shutil
 import tomllib
 import zipfile
@@ -21,7 +22,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("droplet_addon", "engine")
-_IGNORE = shutil.ignore_patterns("__pycache__", "*.pyc", "*.pyo", ".pytest_cache")
+_IGNORED = ("__pycache__", "*.pyc", "*.pyo", ".pytest_cache")
+_IGNORE = shutil.ignore_patterns(*_IGNORED)
 
 
 def manifest_version(manifest: Path) -> str:
@@ -65,6 +67,36 @@ def stage(target: Path, wheels: list[Path] | None, root: Path = ROOT) -> Path:
             (target / "wheels" / wheel.name).hardlink_to(wheel) if _same_device(wheel, target) \
                 else shutil.copyfile(wheel, target / "wheels" / wheel.name)
     return target
+
+
+def package_files(root: Path = ROOT) -> dict[str, Path]:
+    """The files ``stage`` copies from PACKAGES, by their path in the zips ("engine/droplet/mesh.py")."""
+    out = {}
+    for package in PACKAGES:
+        for path in sorted((root / package).rglob("*")):
+            parts = path.relative_to(root).parts
+            ignored = any(fnmatch.fnmatch(part, pattern) for part in parts for pattern in _IGNORED)
+            if path.is_file() and not ignored:
+                out["/".join(parts)] = path
+    return out
+
+
+def stale_message(zip_path: Path, folder: str = "", root: Path = ROOT) -> str | None:
+    """None if the zip's PACKAGES files (under ``folder``/ in a legacy zip) are exactly the working
+    tree's, else a message naming those that differ (or that only one side has)."""
+    tree = package_files(root)
+    prefix = f"{folder}/" if folder else ""
+    with zipfile.ZipFile(zip_path) as zf:
+        packed = {name[len(prefix):]: zf.read(name) for name in zf.namelist()
+                  if name.startswith(prefix) and name[len(prefix):].split("/", 1)[0] in PACKAGES
+                  and not name.endswith("/")}
+    stale = sorted(name for name in tree.keys() | packed.keys()
+                   if name not in tree or name not in packed or tree[name].read_bytes() != packed[name])
+    if not stale:
+        return None
+    shown = ", ".join(stale[:8]) + (f" and {len(stale) - 8} more" if len(stale) > 8 else "")
+    return (f"{zip_path.name} was not built from the working tree (stale: {shown}); "
+            "run `make extension` (`make test` does) before the tests")
 
 
 def _same_device(a: Path, b: Path) -> bool:

@@ -25,6 +25,10 @@ def profile(tmp_path_factory) -> Path:
     zip_path = extension_zip()
     if not zip_path.exists():
         raise RuntimeError(f"{zip_path} is missing: build it with `make extension` (`make test` does)")
+    from addon_build.stage import stale_message
+    stale = stale_message(zip_path)
+    if stale:
+        raise RuntimeError(stale)
     target = tmp_path_factory.mktemp("blender_profile")
     proc = subprocess.run([sys.executable, "-m", "addon_build.install", str(zip_path), str(target)], cwd=ROOT,
                           capture_output=True, text=True, timeout=300)
