@@ -8,7 +8,8 @@ any exception is printed (a traceback in the log fails the test) and recorded.
    "Droplet" tab (Ctrl+wheel over the sidebar until the Create panel draws);
 2. create and perturb a droplet through the operators; take the "before" copy;
 3. droplet.relax with INVOKE_DEFAULT in the 3D view; sample the mesh on a timer: it must change
-   over several ticks; Ctrl+Z during the run must be swallowed (the run goes on);
+   on several ticks within a time limit; Ctrl+Z during the run must be swallowed (the mesh keeps
+   changing after the key, within a time limit too); the status-bar text the run sets is recorded;
 4. screenshot of viewport and panel mid-run; Esc; the coordinates (and everything else) must be
    bit-for-bit the "before" copy;
 5. undo for real: a single step from a key press (F5, bound to droplet.step here: operators run
@@ -29,8 +30,13 @@ import numpy as np
 
 OUT = os.environ["DROPLET_GUI_OUT"]
 SHOT = os.environ["DROPLET_GUI_SHOT"]
+MODULE = os.environ["DROPLET_GUI_MODULE"]  # what the install step enabled (droplet or bl_ext....droplet)
+CHANGES_BEFORE_CTRL_Z = 4  # mesh changes (ticks that stepped) to see before sending Ctrl+Z ...
+CHANGES_AFTER_CTRL_Z = 3   # ... and after it
+WAIT_LIMIT_S = 15.0        # for each: past this the driver goes on, and the test sees the shortfall
 results = {"phases": [], "errors": []}
 state = {"phase": "start", "t0": time.time(), "samples": [], "wheel": 0}
+status_texts = []  # what the relax operator put in the status bar, in order
 
 
 def log(msg):
@@ -83,8 +89,20 @@ def colors(obj):
 
 
 def running():
-    mod = sys.modules.get("droplet.droplet_addon.running")
+    mod = sys.modules.get(f"{MODULE}.droplet_addon.running")
     return mod.any_running() if mod else None
+
+
+def record_status_texts():
+    """Wrap the relax operator's status-bar writer (Blender has no call to read the status bar back)."""
+    relax = sys.modules[f"{MODULE}.droplet_addon.operators.relax"].DROPLET_OT_relax
+    original = relax._status
+
+    def recording(self, context, text):
+        if text:
+            status_texts.append(text)
+        return original(self, context, text)
+    relax._status = recording
 
 
 PANEL_DRAWN = {"create": 0, "run": 0}
@@ -111,12 +129,13 @@ def step_machine():
     window, area, region, sidebar = window_area()
     if phase == "start":
         results["blender"] = bpy.app.version_string
-        results["addon_enabled"] = "droplet" in bpy.context.preferences.addons
+        results["addon_enabled"] = MODULE in bpy.context.preferences.addons
         results["operators"] = hasattr(bpy.types, "DROPLET_OT_relax")
         if not (results["addon_enabled"] and results["operators"]):
             results["errors"].append("the droplet add-on is not enabled in this profile")
             finish(False)
             return None
+        record_status_texts()
         bpy.types.DROPLET_PT_create.append(_mark("create"))
         keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
         keymap.keymap_items.new("droplet.step", "F5", "PRESS")  # a real key event runs an operator
@@ -165,13 +184,16 @@ def step_machine():
                                            budget_ms=4.0)
         results["invoke_result"] = sorted(result)
         results["running_after_invoke"] = running()
+        results["status_texts_at_invoke"] = len(status_texts)
         state["last"] = state["before"]["co"]
         state["phase"] = "watch"
         state["changes"] = 0
+        state["t_invoke"] = time.time()
         return 0.05
     if phase == "watch":
         obj = bpy.data.objects["Droplet"]
         co = mesh_co(obj)
+        now = time.time()
         if not np.array_equal(co, state["last"]):
             state["changes"] += 1
             state["samples"].append(float(np.abs(co - state["before"]["co"]).max()))
@@ -180,22 +202,33 @@ def step_machine():
             results["errors"].append(f"the modal run ended on its own after {state['changes']} changes")
             finish(False)
             return None
-        if state["changes"] >= 4 and "ctrl_z" not in state:
+        if "ctrl_z" not in state:
+            if state["changes"] < CHANGES_BEFORE_CTRL_Z and now - state["t_invoke"] < WAIT_LIMIT_S:
+                return 0.05
+            results["changes_before_ctrl_z"] = state["changes"]
+            results["seconds_before_ctrl_z"] = now - state["t_invoke"]
             state["ctrl_z"] = obj.droplet.token
             xdo("key", "ctrl+z")  # must be swallowed by the running operator
             results["phases"].append(f"mesh changed on {state['changes']} ticks; sent Ctrl+Z")
-            state["changes_at_ctrl_z"] = state["changes"]
-            return 0.3
-        if "ctrl_z" in state and state["changes"] >= state["changes_at_ctrl_z"] + 3 and "shot" not in state:
+            state["changes_at_ctrl_z"] = state["changes"]  # what changes from here came after the key
+            state["t_ctrl_z"] = time.time()
+            return 0.05
+        after = state["changes"] - state["changes_at_ctrl_z"]
+        if after < CHANGES_AFTER_CTRL_Z and now - state["t_ctrl_z"] < WAIT_LIMIT_S:
+            return 0.05
+        if "shot" not in state:
             results["ctrl_z_swallowed"] = bool(running()) and obj.droplet.token == state["ctrl_z"]
-            results["changes_after_ctrl_z"] = state["changes"] - state["changes_at_ctrl_z"]
-            results["status_text_seen"] = obj.droplet.message
+            results["changes_after_ctrl_z"] = after
+            results["seconds_after_ctrl_z"] = now - state["t_ctrl_z"]
+            results["status_text_seen"] = status_texts[-1] if status_texts else None
+            results["status_texts_during_run"] = len(status_texts) - results["status_texts_at_invoke"]
+            results["first_status_text"] = status_texts[0] if status_texts else None
             with override():
                 bpy.ops.screen.screenshot(filepath=SHOT)
             state["shot"] = True
             results["screenshot"] = SHOT
             results["ticks_seen_before_esc"] = state["changes"]
-            results["max_displacement_during_run"] = max(state["samples"])
+            results["max_displacement_during_run"] = max(state["samples"], default=0.0)
             x, y = screen_xy(window, region)
             xdo("mousemove", x, y)
             xdo("key", "Escape")

@@ -9,6 +9,7 @@ import os
 import re
 import shutil
 import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -17,6 +18,8 @@ import pytest
 pytestmark = pytest.mark.gui
 
 ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
 DRIVER = Path(__file__).with_name("blender_gui_driver.py")
 VERSION = tomllib.loads((ROOT / "blender_manifest.toml").read_text())["version"]
 NEEDED = ("blender", "xvfb-run", "xdotool")
@@ -63,10 +66,16 @@ def gui_run(tmp_path_factory):
                                 else f"droplet-legacy-{VERSION}.zip")
     if not zip_path.exists():
         raise RuntimeError(f"{zip_path} missing: run `make extension`")
+    from addon_build.stage import stale_message
+    stale = stale_message(zip_path, folder="" if major_minor >= (4, 2) else "droplet")
+    if stale:
+        raise RuntimeError(stale)
     install = subprocess.run(["blender", "-b", "--factory-startup", "--python-expr", INSTALL, "--",
                               str(zip_path)],
                              env=env, capture_output=True, text=True, timeout=300)
-    assert "INSTALLED" in install.stdout, install.stdout + install.stderr
+    installed = re.search(r"^INSTALLED (\S+)$", install.stdout, re.MULTILINE)
+    assert installed, install.stdout + install.stderr
+    env["DROPLET_GUI_MODULE"] = installed.group(1)  # the driver finds the add-on's modules by it
     log_path = work / "blender.log"
     with log_path.open("w") as log:
         proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1000x24", "blender", "--python",
@@ -81,7 +90,8 @@ def gui_run(tmp_path_factory):
             if (work / name).exists():
                 shutil.copy(work / name, Path(target) / name)
     return {"returncode": proc.returncode, "log": text, "results": results, "work": work,
-            "install_log": install.stdout + install.stderr, "blender": major_minor, "zip": zip_path.name}
+            "install_log": install.stdout + install.stderr, "blender": major_minor, "zip": zip_path.name,
+            "module": installed.group(1)}
 
 
 def test_blender_log_has_no_python_traceback(gui_run):
@@ -97,19 +107,34 @@ def test_installed_the_way_blender_does_and_the_panel_draws(gui_run):
     assert r["addon_enabled"] and r["operators"]
     assert any(p.startswith("panel shown") for p in r["phases"])
     assert r["shading_color_type"] == "VERTEX"  # the viewport shows the curvature attribute
-    assert gui_run["zip"].startswith("droplet-legacy-" if gui_run["blender"] < (4, 2) else "droplet-")
+    legacy = gui_run["blender"] < (4, 2)
+    assert gui_run["zip"].startswith("droplet-legacy-" if legacy else "droplet-")
+    assert gui_run["module"] == ("droplet" if legacy else "bl_ext.user_default.droplet")
+
+
+WAIT_LIMIT_S = 15.0  # the driver's: it sends the next key after this long whatever it saw
 
 
 def test_modal_relax_changes_the_mesh_over_several_ticks(gui_run):
     r = gui_run["results"]
     assert r["invoke_result"] == ["RUNNING_MODAL"] and r["running_after_invoke"]
-    assert r["ticks_seen_before_esc"] >= 7
+    # the driver waits at most WAIT_LIMIT_S for 4 ticks that change the mesh, then sends Ctrl+Z anyway
+    assert r["changes_before_ctrl_z"] >= 4 and r["seconds_before_ctrl_z"] < WAIT_LIMIT_S, r
     assert r["max_displacement_during_run"] > 1e-3
 
 
 def test_ctrl_z_is_swallowed_while_running(gui_run):
     r = gui_run["results"]
-    assert r["ctrl_z_swallowed"] and r["changes_after_ctrl_z"] >= 3
+    # counted on samples taken after the key was sent; the driver stops waiting after WAIT_LIMIT_S
+    assert r["ctrl_z_swallowed"]
+    assert r["changes_after_ctrl_z"] >= 3 and r["seconds_after_ctrl_z"] < WAIT_LIMIT_S, r
+
+
+def test_status_bar_shows_step_and_contact_angle(gui_run):
+    r = gui_run["results"]
+    text = r["status_text_seen"]
+    assert text and "step" in text and "contact angle" in text, text
+    assert r["status_texts_during_run"] > 1 and text != r["first_status_text"]  # it follows the run
 
 
 def test_esc_restores_exactly(gui_run):
