@@ -138,7 +138,9 @@ def perturb_properties() -> dict:
 def solver_properties() -> dict:
     """Options of the solver (Object.droplet and the droplet.relax / droplet.step operators)."""
     return {
-        "method": EnumProperty(name="Method", items=METHOD_ITEMS, default="DEFAULT", description="Solver"),
+        "method": EnumProperty(name="Method", items=METHOD_ITEMS, default="DEFAULT",
+                               description="Which solver relaxes the droplet: Equilibrium (constrained "
+                                           "quasi-Newton) or the seed report's operator pair"),
         "contact_line": EnumProperty(name="Contact Line", items=CONTACT_LINE_ITEMS, default="PINNED",
                                      description="Whether the contact line is pinned or free to slide"),
         "young_angle": FloatProperty(name="Young Angle", default=math.radians(90.0), subtype="ANGLE",
