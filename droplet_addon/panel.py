@@ -102,21 +102,18 @@ class DROPLET_PT_run(_NeedsDroplet, bpy.types.Panel):
         row.operator("droplet.bake", icon="SHAPEKEY_DATA")
         row.operator("droplet.bake_clear", text="", icon="X")
         if session is not None:
-            steps = session.stepper.steps
-            if hasattr(layout, "progress"):
-                layout.progress(factor=session.progress, type="BAR",
-                                text=f"Step {steps} of at most {session.stepper.max_steps}")
+            where = f"Step {session.stepper.steps} of at most {session.stepper.max_steps}"
+            if hasattr(layout, "progress"):  # Blender 4.0+
+                layout.progress(factor=session.progress, type="BAR", text=where)
             else:
-                layout.label(text=f"Step {steps} of at most {session.stepper.max_steps} "
-                                  f"({100 * session.progress:.0f} %)")
+                layout.label(text=f"{where} ({100 * session.progress:.0f} %)")
             layout.label(text="Esc or right-click cancels", icon="CANCEL")
         box = layout.box()
         grid = box.grid_flow(columns=2, even_columns=True)
-        rows = [("Steps", f"{s.steps if session is None else s.steps + session.stepper.steps}"),
+        rows = [("Steps", f"{s.steps + (session.stepper.steps if session else 0)}"),
                 ("Energy", f"{s.energy:.8g}"), ("Volume", f"{s.volume:.8g}"),
-                ("Volume error", f"{s.volume_rel_error:.1e}"), ("Contact angle",
-                                                                f"{s.contact_angle:.3f} deg"),
-                ("Apex height", f"{s.apex_height:.6g}")]
+                ("Volume error", f"{s.volume_rel_error:.1e}"),
+                ("Contact angle", f"{s.contact_angle:.3f} deg"), ("Apex height", f"{s.apex_height:.6g}")]
         for label, value in rows:
             grid.label(text=label)
             grid.label(text=value)

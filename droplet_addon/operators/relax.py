@@ -86,7 +86,7 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
         self._uid = obj.droplet.uid
         self._session = engine_link.host().RelaxSession(
             solver, show=self._show, capture=lambda: snapshot.capture(obj),
-            restore=lambda snap: self._restore(snap), budget_s=self.budget_ms / 1000.0)
+            restore=self._restore, budget_s=self.budget_ms / 1000.0)
         bake.clear(obj)  # the snapshot holds it; Esc brings it back
         wm = context.window_manager
         self._timer = wm.event_timer_add(TIMER_INTERVAL_S, window=context.window)
