@@ -14,7 +14,7 @@ any exception is printed (a traceback in the log fails the test) and recorded.
    bit-for-bit the "before" copy;
 5. undo for real: a single step from a key press (F5, bound to droplet.step here: operators run
    from events push undo steps, calls from a timer do not), Ctrl+Z brings the state back, and
-   stepping again gives the same result (no stale cache);
+   stepping again gives the same result up to rounding (no stale cache);
 6. a second run, cancelled with a right-click, restores too.
 """
 import json
@@ -103,6 +103,20 @@ def record_status_texts():
             status_texts.append(text)
         return original(self, context, text)
     relax._status = recording
+
+
+def state_difference(a: dict, b: dict) -> float:
+    """Largest difference between two stored droplet states: numbers compared as arrays, the rest
+    must be equal (else infinity)."""
+    worst = 0.0
+    for key in a.keys() | b.keys():
+        if a.get(key) == b.get(key):
+            continue
+        try:
+            worst = max(worst, float(np.abs(np.asarray(a[key], float) - np.asarray(b[key], float)).max()))
+        except (KeyError, TypeError, ValueError):  # a missing key, text, or arrays of other shapes
+            return math.inf
+    return worst
 
 
 PANEL_DRAWN = {"create": 0, "run": 0}
@@ -290,7 +304,12 @@ def step_machine():
         obj = bpy.data.objects["Droplet"]
         if obj.droplet.state == state["undo_before"][0] and time.time() - state["t_key"] < 5:
             return 0.2
-        results["step_after_undo_matches"] = obj.droplet.state == state["stepped"]
+        # the same step from the same state: equal up to rounding (inside Blender the engine's float
+        # sums are not always bit-for-bit reproducible, 1e-17 apart); stepping from a stale cache
+        # would be a whole step off
+        diff = state_difference(json.loads(state["stepped"]), json.loads(obj.droplet.state))
+        results["step_after_undo_difference"] = diff
+        results["step_after_undo_matches"] = obj.droplet.steps == state["undo_before"][1] + 1 and diff < 1e-12
         results["phases"].append("undo checked")
         state["phase"] = "right_click"
         return 0.2
