@@ -1,0 +1,122 @@
+"""The solver's energy model: exact gradients, the exact volume polynomial, and closed forms.
+
+The solver trusts ``EnergyModel`` for every number it reports and every step it takes, so its
+gradients are checked against central differences of its own energy (a quadratic error in the
+difference step, hence the two step sizes), and the volume polynomials against direct evaluation.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from engine.droplet import bump_perturbation, quartic_dome, spherical_cap
+from engine.droplet.energy import EnergyModel, VolumeLine, solve_cubic_nearest
+
+
+def _stripes(x, y):
+    """A patterned substrate: the Young angle varies between 50 and 70 degrees along x."""
+    return 60.0 + 10.0 * np.sin(3.0 * x + 0.5 * y)
+
+
+CASES = {
+    "pinned cap": lambda: bump_perturbation(spherical_cap(12, volume=1.0, base_radius=1.0), 0.1, 0.4),
+    "free cap, gravity": lambda: bump_perturbation(
+        spherical_cap(12, volume=1.0, contact_line="free", young_angle=70.0, gravity=2.0), 0.1, 0.4),
+    "free cap, patterned substrate": lambda: _with_field(bump_perturbation(
+        spherical_cap(10, volume=1.0, contact_line="free", young_angle=60.0), 0.08, 0.5)),
+    "square dome, degree 2": lambda: quartic_dome(9, degree=2, gravity=1.0),
+}
+
+
+def _with_field(drop):
+    return drop.with_physics(young_angle_field=_stripes)
+
+
+def _energy_volume(model, P, physics):
+    ev = model.evaluate(P, physics, gradient=False)
+    return ev.energy, ev.volume
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_gradients_match_central_differences(name):
+    drop = CASES[name]()
+    model = EnergyModel(drop)
+    P = drop.control_points
+    ev = model.evaluate(P, drop.physics)
+    rng = np.random.default_rng(7)
+    for _ in range(3):
+        D = rng.standard_normal(P.shape)
+        D[..., 2] *= 0.5
+        if drop.layout == "polar":  # the apex row is one point: keep it so (else |Su x Sv| has a kink)
+            D[0] = D[0, 0]
+        exact = np.array([np.sum(ev.grad_energy * D), np.sum(ev.grad_volume * D)])
+        estimates = []
+        for h in (1e-3, 5e-4):
+            plus = np.array(_energy_volume(model, P + h * D, drop.physics))
+            minus = np.array(_energy_volume(model, P - h * D, drop.physics))
+            estimates.append((plus - minus) / (2 * h))
+        richardson = (4 * estimates[1] - estimates[0]) / 3  # removes the h^2 term
+        np.testing.assert_allclose(richardson, exact, rtol=1e-8, atol=1e-9 * np.abs(exact).max())
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_evaluation_without_gradient_completes_to_the_same_numbers(name):
+    drop = CASES[name]()
+    model = EnergyModel(drop)
+    P = drop.control_points
+    full = model.evaluate(P, drop.physics)
+    lazy = model.evaluate(P, drop.physics, gradient=False)
+    assert lazy.grad_energy is None
+    model.add_gradient(lazy)
+    assert lazy.energy == full.energy and lazy.volume == full.volume
+    np.testing.assert_array_equal(lazy.grad_energy, full.grad_energy)
+    np.testing.assert_array_equal(lazy.grad_volume, full.grad_volume)
+
+
+def test_volume_is_the_surface_volume_and_a_cubic_along_any_line():
+    drop = CASES["pinned cap"]()
+    model = EnergyModel(drop)
+    P = drop.control_points
+    assert abs(model.evaluate(P, drop.physics, gradient=False).volume - drop.surface.volume()) < 1e-13
+    D = np.random.default_rng(3).standard_normal(P.shape) * 0.1
+    coeffs = model.volume_cubic(P, D)
+    for t in (-0.7, 0.3, 1.9):
+        direct = model.evaluate(P + t * D, drop.physics, gradient=False).volume
+        assert abs(np.polyval(coeffs[::-1], t) - direct) < 1e-13 * max(1.0, abs(direct))
+
+
+def test_volume_line_restores_the_target_exactly():
+    """Along P + alpha Dp + t D the offset t from the cubic gives the target volume to rounding."""
+    drop = CASES["free cap, gravity"]()
+    model = EnergyModel(drop)
+    P = drop.control_points
+    rng = np.random.default_rng(5)
+    Dp, D = rng.standard_normal(P.shape) * 0.05, np.zeros(P.shape)
+    D[..., 2] = 0.1
+    line = VolumeLine(model, model.fields(P), model.fields(Dp), model.fields(D))
+    for alpha in (0.0, 0.25, 1.0):
+        t = line.offset(alpha, 1.0)
+        volume = model.evaluate(P + alpha * Dp + t * D, drop.physics, gradient=False).volume
+        assert abs(volume - 1.0) < 1e-14
+        trial = line.fields(alpha, t)
+        direct = model.fields(P + alpha * Dp + t * D)
+        for name in ("S", "Su", "Sv"):
+            np.testing.assert_allclose(getattr(trial, name), getattr(direct, name), rtol=0, atol=1e-14)
+
+
+def test_energy_of_a_hemisphere_against_the_closed_form():
+    """Pinned hemisphere R = 1 at 90 degrees: E = A_lv = 2 pi; gravity adds G pi / 4 (integral z dV)."""
+    drop = spherical_cap(48, base_radius=1.0, volume=2 * math.pi / 3, gravity=2.0)
+    ev = EnergyModel(drop).evaluate(drop.control_points, drop.physics, gradient=False)
+    assert abs(ev.area - 2 * math.pi) < 2e-5
+    assert abs(ev.volume - 2 * math.pi / 3) < 2e-5
+    assert abs(ev.gravity_term - 2.0 * math.pi / 4) < 2e-5
+    assert abs(ev.base_area - math.pi) < 2e-5
+    assert ev.wetting_term == pytest.approx(-math.cos(math.radians(90.0)) * ev.base_area, abs=1e-15)
+
+
+def test_nearest_cubic_root():
+    assert solve_cubic_nearest(np.array([1.0, 2.0, 0.0, 0.0]), 2.0) == pytest.approx(0.5, abs=1e-15)
+    # (t - 1)(t + 3)(t - 4) = t^3 - 2 t^2 - 11 t + 12: the root nearest to 0 is 1
+    assert solve_cubic_nearest(np.array([12.0, -11.0, -2.0, 1.0]), 0.0) == pytest.approx(1.0, abs=1e-14)
+    assert math.isnan(solve_cubic_nearest(np.array([1.0, 0.0, 1.0, 0.0]), 0.0))  # 1 + t^2 = 0
