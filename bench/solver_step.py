@@ -143,10 +143,11 @@ def line_report(grid: int, amplitude: float) -> str:
     except ImportError:
         return "line_profiler is not installed: skipped"
     from engine.droplet import make_solver
-    from engine.droplet import energy
-    from engine.droplet.solvers import equilibrium
+    from engine.droplet import energy, nodal, volume_polynomial
+    from engine.droplet.solvers import equilibrium, lbfgs
     lp = LineProfiler()
-    targets = [energy.EnergyModel.evaluate, energy.EnergyModel.fields, energy.EnergyModel.volume_cubic_fields]
+    targets = [energy.EnergyModel.evaluate, energy.EnergyModel.add_gradient, nodal.QuadratureGrid.values,
+               nodal.QuadratureGrid.pull_back, volume_polynomial.VolumeCubic.restore, lbfgs.MetricLBFGS.apply]
     solver_class = equilibrium.EquilibriumSolver
     iterate = getattr(solver_class, "_iterate", None) or solver_class._advance
     for fn in targets + [iterate]:

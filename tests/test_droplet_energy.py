@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from engine.droplet import bump_perturbation, quartic_dome, spherical_cap
-from engine.droplet.energy import EnergyModel, VolumeLine, solve_cubic_nearest
+from engine.droplet.energy import EnergyModel, solve_cubic_nearest
 
 
 def _stripes(x, y):
@@ -85,23 +85,30 @@ def test_volume_is_the_surface_volume_and_a_cubic_along_any_line():
         assert abs(np.polyval(coeffs[::-1], t) - direct) < 1e-13 * max(1.0, abs(direct))
 
 
-def test_volume_line_restores_the_target_exactly():
-    """Along P + alpha Dp + t D the offset t from the cubic gives the target volume to rounding."""
+def test_volume_restoring_offset_reaches_the_target_exactly():
+    """Along X + t D the offset t from the cubic gives the target volume to rounding."""
     drop = CASES["free cap, gravity"]()
     model = EnergyModel(drop)
     P = drop.control_points
     rng = np.random.default_rng(5)
     Dp, D = rng.standard_normal(P.shape) * 0.05, np.zeros(P.shape)
     D[..., 2] = 0.1
-    line = VolumeLine(model, model.fields(P), model.fields(Dp), model.fields(D))
+    cubic = model.volume_along(D)
     for alpha in (0.0, 0.25, 1.0):
-        t = line.offset(alpha, 1.0)
+        t = cubic.offset(P + alpha * Dp, 1.0)
         volume = model.evaluate(P + alpha * Dp + t * D, drop.physics, gradient=False).volume
         assert abs(volume - 1.0) < 1e-14
-        trial = line.fields(alpha, t)
-        direct = model.fields(P + alpha * Dp + t * D)
-        for name in ("S", "Su", "Sv"):
-            np.testing.assert_allclose(getattr(trial, name), getattr(direct, name), rtol=0, atol=1e-14)
+
+
+def test_area_rule_converges_and_the_volume_rule_does_not_change():
+    """More area points change the area by the quadrature error only; the volume is exact anyway."""
+    drop = CASES["free cap, gravity"]()
+    P = drop.control_points
+    coarse = EnergyModel(drop).evaluate(P, drop.physics, gradient=False)
+    fine = EnergyModel(drop, points_per_span=8).evaluate(P, drop.physics, gradient=False)
+    assert coarse.volume == pytest.approx(fine.volume, abs=1e-15)
+    assert abs(coarse.area - fine.area) < 1e-6 * fine.area
+    assert abs(coarse.gravity_term - fine.gravity_term) < 1e-6 * fine.gravity_term
 
 
 def test_energy_of_a_hemisphere_against_the_closed_form():

@@ -153,10 +153,11 @@ def diagnose(droplet: Droplet) -> Diagnostics:
     radius = np.hypot(pts[:, 0] - cx, pts[:, 1] - cy)
     samples = sv if droplet.layout == "polar" else (su, sv)
     angles = np.degrees(contact_angles(surface, droplet.layout, samples))
-    # curvature over the surface, area weighted on the exact quadrature grid
-    curv = surface.curvature_grid(model.nodes_u, model.nodes_v)
-    d = surface.derivatives_grid(model.nodes_u, model.nodes_v, 1)
-    dA = np.linalg.norm(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]), axis=-1) * model.W.T
+    # curvature over the surface, area weighted on the volume's (finer) quadrature grid
+    grid = model.volume_grid
+    curv = surface.curvature_grid(grid.nodes_u, grid.nodes_v)
+    d = surface.derivatives_grid(grid.nodes_u, grid.nodes_v, 1)
+    dA = np.linalg.norm(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]), axis=-1) * grid.W.T
     H = curv.mean
     H_mean = float(np.sum(H * dA) / np.sum(dA))
     H_std = float(np.sqrt(np.sum((H - H_mean) ** 2 * dA) / np.sum(dA)))

@@ -1,20 +1,24 @@
 """The droplet's energy, volume and their exact gradients with respect to the control points.
 
-E = A_lv - integral over the base of cos(theta_Y) dA + G * integral(z dV), all by Gauss-Legendre
-per knot span on the NURBS itself (no mesh):
+E = A_lv - integral over the base of cos(theta_Y) dA + G * integral(z dV), by Gauss-Legendre
+per knot span on the NURBS itself (no mesh), with two rules:
 
-- A_lv = integral |Su x Sv| du dv;
-- V = integral z (x_u y_v - x_v y_u) du dv (divergence theorem; the base z = 0 adds nothing), a
-  cubic polynomial of the control points, exact with ceil(3p / 2) points per span;
-- G * integral(z dV) = G * integral (z^2 / 2)(x_u y_v - x_v y_u) du dv, likewise;
+- the volume V = integral z (x_u y_v - x_v y_u) du dv (divergence theorem; the base z = 0 adds
+  nothing) is a cubic polynomial of the control points of degree 3p - 1 in each parameter, so
+  ceil(3p / 2) points per span integrate it exactly (``volume_points_per_span``): the solver's
+  volume constraint and its gradient are exact;
+- the area A_lv = integral |Su x Sv| du dv is no polynomial and G * integral(z dV) =
+  G * integral (z^2 / 2)(x_u y_v - x_v y_u) du dv would need 2p points: both use their own rule,
+  p points per span by default (the area error falls like h^2p, far below the spline's own
+  approximation error), which is most of the speed of a solver step;
 - the wetting term from the contact line C: -cos(theta_Y) A_sl with A_sl = 1/2 closed integral of
   (x y' - y x'), or, for a Young angle that varies over the substrate, the base integral of
   cos(theta_Y) taken radially from the base centre, whose gradient is the boundary integral
   -closed integral of cos(theta_Y(C)) N_l (y', -x') dv.
 
-Control points are the distinct ones, shape (nu, nv, 3) (a periodic direction is folded), so
-the gradients are exact derivatives of exactly the numbers reported. Fields on the quadrature
-grid use the layout (Qu, 3, Qv) so that every product is one BLAS call.
+Control points are the distinct ones, shape (nu, nv, 3) (a periodic direction is folded), so the
+gradients are exact derivatives of exactly the numbers reported. Nodal values and their pull-back
+live in ``nodal``; the kernels here walk them in cache-sized row blocks.
 """
 from __future__ import annotations
 
@@ -25,8 +29,13 @@ import numpy as np
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
 from .model import Droplet, Physics
+from .nodal import QuadratureGrid
+from .volume_polynomial import VOLUME_COMPONENTS, Restored, VolumeCubic, solve_cubic_nearest
+
+__all__ = ["EnergyModel", "Evaluation", "VolumeCubic", "solve_cubic_nearest", "volume_points_per_span"]
 
 _RADIAL_POINTS = 24  # Gauss-Legendre points from the base centre to the contact line
+AREA_COMPONENTS = ("z", "xu", "yu", "zu", "xv", "yv", "zv")
 
 
 def volume_points_per_span(degree: int) -> int:
@@ -35,28 +44,17 @@ def volume_points_per_span(degree: int) -> int:
 
 
 @dataclass
-class Fields:
-    """Surface S, Su and Sv at the quadrature nodes, each (Qv, 3, Qu): node (u_i, v_j) at [j, :, i].
-
-    They are linear in the control points, so the fields of P + t D are ``a.plus(b, t)``: a line
-    search needs no new products.
-    """
-    S: np.ndarray
-    Su: np.ndarray
-    Sv: np.ndarray
-
-    def plus(self, other: "Fields", t: float) -> "Fields":
-        return Fields(self.S + t * other.S, self.Su + t * other.Su, self.Sv + t * other.Sv)
-
-
-@dataclass
 class Evaluation:
-    """Energy terms at one set of control points, with gradients (nu, nv, 3) when requested."""
+    """Energy terms at one set of control points, with gradients (nu, nv, 3) when requested.
+
+    ``lowest_z``: the lowest height at the area rule's nodes (the liquid must not sink below z = 0).
+    """
     area: float
     volume: float
     gravity_term: float
     wetting_term: float
     base_area: float
+    lowest_z: float = np.nan
     grad_energy: np.ndarray | None = None
     grad_volume: np.ndarray | None = None
     _pending: tuple | None = field(default=None, repr=False)
@@ -108,7 +106,8 @@ class _Boundary:
 class EnergyModel:
     """Energy, volume and gradients of droplets sharing one lofting (layout, knots, grid shape).
 
-    ``points_per_span`` defaults to the count that makes the volume exact.
+    ``points_per_span``: Gauss-Legendre points per knot span for the area and gravity terms
+    (default: the degree, at least 2); the volume always gets the rule that makes it exact.
     """
 
     def __init__(self, droplet: Droplet, points_per_span: int | None = None):
@@ -116,19 +115,16 @@ class EnergyModel:
         p = droplet.degree
         self.layout = droplet.layout
         self.shape = droplet.shape
-        ng = volume_points_per_span(p) if points_per_span is None else int(points_per_span)
+        ng = max(2, p) if points_per_span is None else int(points_per_span)
+        if ng < 1:
+            raise ValueError(f"points_per_span must be an integer >= 1, got {points_per_span}")
         nu, nv = self.shape
-        xu, self.wu = span_rule(lofter.knots_u, p, ng)
-        xv, self.wv = span_rule(lofter.knots_v, p, ng)
-        fold_v = nv if lofter.periodic_v else None
-        self.Bu0, self.Bu1 = basis_matrices(p, lofter.knots_u, xu, 1, sparse=True)  # (Qu, nu)
-        self.Bv0, self.Bv1 = basis_matrices(p, lofter.knots_v, xv, 1, fold=fold_v, sparse=True)  # (Qv, nv)
-        self.Bu0T, self.Bu1T = self.Bu0.T.tocsr(), self.Bu1.T.tocsr()
-        self.Bv0T, self.Bv1T = self.Bv0.T.tocsr(), self.Bv1.T.tocsr()
-        self.nodes_u, self.nodes_v = xu, xv
-        self.W = self.wv[:, None] * self.wu[None, :]  # (Qv, Qu): node (u_i, v_j) at [j, i]
-        self.boundary = _Boundary(droplet, ng)
+        exact = volume_points_per_span(p)
+        self.area_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS)
+        self.volume_grid = QuadratureGrid(lofter, p, self.shape, exact, VOLUME_COMPONENTS)
+        self.boundary = _Boundary(droplet, exact)
         if self.layout == "polar":  # the contact row u = 1 at the data azimuths, for per-step angles
+            fold_v = nv if lofter.periodic_v else None
             end = np.array([lofter.knots_u[-1]])
             self._line_u = basis_matrices(p, lofter.knots_u, end, 1)[:, 0]  # (2, nu)
             self._line_v = basis_matrices(p, lofter.knots_v, lofter.sites[1], 1, fold=fold_v)  # (2, n, nv)
@@ -143,101 +139,54 @@ class EnergyModel:
         n = np.cross(su, sv)
         return np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2])
 
-    # ------------------------------------------------------------------ forward
-    def fields(self, P: np.ndarray) -> Fields:
-        """S, Su, Sv at the nodes from control points (nu, nv, 3): banded sparse products only."""
-        nu, nv = self.shape
-        flat = np.ascontiguousarray(P).reshape(nu, nv * 3)
-        out = []
-        for Bu in (self.Bu0, self.Bu1):
-            T = (Bu @ flat).reshape(-1, nv, 3).transpose(1, 2, 0).reshape(nv, -1)  # (nv, 3 Qu)
-            out.append(T)
-        Qu = self.nodes_u.size
-        S = (self.Bv0 @ out[0]).reshape(-1, 3, Qu)
-        Sv = (self.Bv1 @ out[0]).reshape(-1, 3, Qu)
-        Su = (self.Bv0 @ out[1]).reshape(-1, 3, Qu)
-        return Fields(S=S, Su=Su, Sv=Sv)
-
-    def _backprop(self, dSu: np.ndarray, dSv: np.ndarray, dSz: np.ndarray) -> np.ndarray:
-        """Gradients of the energy and the volume with respect to P, shape (2, nu, nv, 3).
-
-        Inputs (weights included) are the derivatives by the nodal fields, only where non-zero:
-        dSu, dSv of shape (Qv, 5, Qu) hold energy x, y, z and volume x, y (the volume has no z part
-        there); dSz of shape (Qv, 2, Qu) the derivatives by S_z of energy (gravity) and volume.
-        """
-        nu, nv = self.shape
-        Qv, Qu = self.W.shape
-        V0 = np.zeros((nv, 6, Qu))
-        V0[:, :5] = (self.Bv1T @ dSv.reshape(Qv, -1)).reshape(nv, 5, Qu)
-        V0[:, 2::3] += (self.Bv0T @ dSz.reshape(Qv, -1)).reshape(nv, 2, Qu)
-        V1 = np.zeros((nv, 6, Qu))
-        V1[:, :5] = (self.Bv0T @ dSu.reshape(Qv, -1)).reshape(nv, 5, Qu)
-        to_u = lambda V: V.transpose(2, 0, 1).reshape(Qu, nv * 6)
-        out = self.Bu0T @ to_u(V0) + self.Bu1T @ to_u(V1)  # (nu, nv * 6)
-        return out.reshape(nu, nv, 2, 3).transpose(2, 0, 1, 3)
-
+    # ------------------------------------------------------------------ energy
     def evaluate(self, P: np.ndarray, physics: Physics, gradient: bool = True,
-                 fields: Fields | None = None) -> Evaluation:
+                 restored: Restored | None = None) -> Evaluation:
         """Energy terms at control points P (nu, nv, 3); gradients too unless ``gradient=False``.
 
-        ``fields`` may pass the precomputed fields of P (the line search's linear combinations).
-        Without the gradient the intermediate arrays are kept, so ``add_gradient`` can complete an
-        accepted trial later without repeating the forward pass.
+        ``restored``: P came from ``VolumeCubic.restore``, whose cubic already gives its volume,
+        so the volume rule's products are skipped (a line-search trial costs the area rule only),
+        and the area's adjoints are taken in the same pass (most trials are accepted).
+        Without the gradient the nodal values are kept, so ``add_gradient`` can complete an
+        accepted trial later without repeating the products.
         """
-        f = self.fields(P) if fields is None else fields
-        W = self.W
-        (xu, yu, zu), (xv, yv, zv) = f.Su.transpose(1, 0, 2), f.Sv.transpose(1, 0, 2)
-        nx, ny, J = yu * zv - zu * yv, zu * xv - xu * zv, xu * yv - xv * yu  # Su x Sv; J = its z
-        dA = np.sqrt(nx * nx + ny * ny + J * J)
-        z = f.S[:, 2]
-        zW = z * W
-        zJW = zW * J
-        area = float(np.sum(W * dA))
-        volume = float(np.sum(zJW))
         G = physics.gravity
-        gravity_term = 0.5 * G * float(np.sum(z * zJW))
+        Xa = self.area_grid.values(P)
+        Aa = np.empty_like(Xa) if restored is not None else None
+        sums = np.zeros(4)  # area, integral z^2 J / 2, volume, lowest z
+        sums[3] = np.inf
+        _blockwise(_area_block, self.area_grid, Xa, Aa, sums, G)
+        if restored is None:
+            Xv = self.volume_grid.values(P)
+            _blockwise(_volume_block, self.volume_grid, Xv, None, sums)
+            volume = float(sums[2])
+        else:
+            Xv, volume = restored, restored.volume
         wetting, base_area = self._wetting(P, physics)
-        out = Evaluation(area, volume, gravity_term, wetting, base_area)
-        out._pending = (P, physics, f, nx, ny, J, dA, z, zW)
+        ev = Evaluation(float(sums[0]), volume, G * float(sums[1]), wetting, base_area, float(sums[3]))
+        ev._pending = (P, physics, Xa, Aa, Xv)
         if gradient:
-            self.add_gradient(out)
-        return out
+            self.add_gradient(ev)
+        return ev
 
     def add_gradient(self, ev: Evaluation) -> Evaluation:
         """Fill ``grad_energy`` and ``grad_volume`` of an evaluation made without them."""
         if ev.grad_energy is not None:
             return ev
-        P, physics, f, nx, ny, J, dA, z, zW = ev._pending
-        W = self.W
-        G = physics.gravity
-        (xu, yu, zu), (xv, yv, zv) = f.Su.transpose(1, 0, 2), f.Sv.transpose(1, 0, 2)
-        inv = W / np.where(dA > 0, dA, 1.0)
-        mx, my, mz = nx * inv, ny * inv, J * inv  # W * unit normal
-        # d|n|/dSu = Sv x n, d|n|/dSv = n x Su; dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0)
-        dSu = np.empty((z.shape[0], 5, z.shape[1]))
-        dSv = np.empty_like(dSu)
-        dSu[:, 0] = yv * mz - zv * my
-        dSu[:, 1] = zv * mx - xv * mz
-        dSu[:, 2] = xv * my - yv * mx
-        dSv[:, 0] = my * zu - mz * yu
-        dSv[:, 1] = mz * xu - mx * zu
-        dSv[:, 2] = mx * yu - my * xu
-        np.multiply(yv, zW, out=dSu[:, 3])
-        np.multiply(xv, -zW, out=dSu[:, 4])
-        np.multiply(yu, -zW, out=dSv[:, 3])
-        np.multiply(xu, zW, out=dSv[:, 4])
-        if G:
-            gz = 0.5 * G * z * zW
-            dSu[:, 0] += yv * gz
-            dSu[:, 1] -= xv * gz
-            dSv[:, 0] -= yu * gz
-            dSv[:, 1] += xu * gz
-        dSz = np.empty((z.shape[0], 2, z.shape[1]))
-        np.multiply(J, G * zW, out=dSz[:, 0])
-        np.multiply(J, W, out=dSz[:, 1])
-        grads = self._backprop(dSu, dSv, dSz)
-        ev.grad_energy = grads[0] + self._wetting_gradient(P, physics)
-        ev.grad_volume = grads[1]
+        P, physics, Xa, Aa, Xv = ev._pending
+        sums = np.zeros(4)
+        sums[3] = np.inf
+        if Aa is None:
+            Aa = np.empty_like(Xa)
+            _blockwise(_area_block, self.area_grid, Xa, Aa, sums, physics.gravity)
+        grid = self.volume_grid
+        Av = np.empty((len(VOLUME_COMPONENTS),) + grid.W.shape)
+        scratch = np.empty((len(VOLUME_COMPONENTS), grid.blocks[0].stop, grid.W.shape[1]))
+        for blk in grid.blocks:
+            X = Xv.block(blk, scratch) if isinstance(Xv, Restored) else Xv[:, blk]
+            _volume_block(X, grid.W[blk], Av[:, blk], sums)
+        ev.grad_energy = self.area_grid.pull_back(Aa) + self._wetting_gradient(P, physics)
+        ev.grad_volume = grid.pull_back(Av)
         ev._pending = None
         return ev
 
@@ -276,91 +225,94 @@ class EnergyModel:
         return float(np.sum((wt * t)[:, None] * f * (w * jac)[None, :]))
 
     # ------------------------------------------------------------------ volume along a direction
+    def volume_along(self, D: np.ndarray) -> VolumeCubic:
+        """The volume along control-point direction D (nu, nv, 3): V(X + t D) for any X."""
+        return VolumeCubic(self.volume_grid, D)
+
     def volume_cubic(self, P: np.ndarray, D: np.ndarray) -> np.ndarray:
         """Coefficients c0..c3 with V(P + t D) = c0 + c1 t + c2 t^2 + c3 t^3 (V is cubic in P)."""
-        return self.volume_cubic_fields(self.fields(P), self.fields(D))
-
-    def volume_cubic_fields(self, a: Fields, b: Fields) -> np.ndarray:
-        """The same from the fields a of P and b of D."""
-        return VolumeCubic(self.W, b).coefficients(a.S[:, 2], a.Su[:, 0], a.Su[:, 1], a.Sv[:, 0], a.Sv[:, 1])
+        return self.volume_along(D).coefficients(P)
 
 
-class VolumeCubic:
-    """V(X + t D) = c0 + c1 t + c2 t^2 + c3 t^3 for a fixed direction D (fields FD) and any X.
+def _blockwise(kernel, grid: QuadratureGrid, X: np.ndarray, A: np.ndarray | None, *args) -> None:
+    """Run ``kernel(X_block, W_block, A_block, *args)`` over the grid's row blocks."""
+    for blk in grid.blocks:
+        kernel(X[:, blk], grid.W[blk], None if A is None else A[:, blk], *args)
 
-    With J(t) = (x_u + t dx_u)(y_v + t dy_v) - (x_v + t dx_v)(y_u + t dy_u) = j0 + j1 t + j2 t^2 and
-    z(t) = z0 + t dz, V = integral z J. The parts of D alone (dz, j2, c3) are computed once, so each
-    X costs only the five components of its fields that enter the volume.
+
+def _area_block(X: np.ndarray, W: np.ndarray, A: np.ndarray | None, sums: np.ndarray, G: float) -> None:
+    """Add a row block's area and integral of z^2 J / 2 to sums[0:2], its lowest z to sums[3], and
+    their adjoints into A.
+
+    X (7, rows, Qu) holds z and the tangents (``AREA_COMPONENTS``), W the weights. A (7, rows, Qu)
+    receives d(area + G z^2 J / 2)/d(component), weights included: d|n|/dSu = Sv x n/|n| and
+    d|n|/dSv = n/|n| x Su for the area, dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0) for gravity.
     """
+    z, xu, yu, zu, xv, yv, zv = X
+    nx = yu * zv
+    nx -= zu * yv
+    ny = zu * xv
+    ny -= xu * zv
+    J = xu * yv
+    J -= xv * yu
+    dA = nx * nx
+    dA += ny * ny
+    dA += J * J
+    np.sqrt(dA, out=dA)
+    sums[0] += np.vdot(W, dA)
+    sums[3] = min(sums[3], float(z.min()))
+    gz = None
+    if G:
+        gz = z * z
+        gz *= 0.5 * W
+        sums[1] += np.vdot(gz, J)
+    if A is None:
+        return
+    np.maximum(dA, 1e-300, out=dA)
+    inv = np.divide(W, dA, out=dA)
+    mx, my, mz = nx * inv, ny * inv, J * inv  # W * unit normal
+    _cross_into(xv, yv, zv, mx, my, mz, A[1:4])  # Sv x m
+    _cross_into(mx, my, mz, xu, yu, zu, A[4:7])  # m x Su
+    if gz is None:
+        A[0] = 0.0
+        return
+    gz *= G
+    A[1] += yv * gz
+    A[2] -= xv * gz
+    A[4] -= yu * gz
+    A[5] += xu * gz
+    np.multiply(z, W, out=A[0])
+    A[0] *= J
+    A[0] *= G
 
-    def __init__(self, W: np.ndarray, FD: Fields):
-        self.W = W
-        self.bz = FD.S[:, 2]
-        self.bxu, self.byu = FD.Su[:, 0], FD.Su[:, 1]
-        self.bxv, self.byv = FD.Sv[:, 0], FD.Sv[:, 1]
-        self.Wbz = W * self.bz
-        j2 = self.bxu * self.byv - self.bxv * self.byu
-        self.Wj2 = W * j2
-        self.c3 = float(np.sum(self.Wbz * j2))
 
-    def coefficients(self, z0, xu, yu, xv, yv) -> np.ndarray:
-        """c0..c3 for X whose fields have these components at the nodes."""
-        j0 = xu * yv - xv * yu
-        j1 = xu * self.byv + self.bxu * yv - xv * self.byu - self.bxv * yu
-        Wz0 = self.W * z0
-        return np.array([float(np.sum(Wz0 * j0)), float(np.sum(Wz0 * j1) + np.sum(self.Wbz * j0)),
-                         float(np.sum(z0 * self.Wj2) + np.sum(self.Wbz * j1)), self.c3])
+def _volume_block(X: np.ndarray, W: np.ndarray, A: np.ndarray | None, sums: np.ndarray) -> None:
+    """Add a row block's volume to sums[2]; its adjoints into A.
 
-
-class VolumeLine(VolumeCubic):
-    """The volume along a line search with exact restoration: V(P + alpha Dp + t D), with D fixed.
-
-    All fields are linear in the control points, so a trial alpha needs no new products: only the
-    five components of F + alpha Fp that enter the volume.
+    X (5, rows, Qu) holds z, x_u, y_u, x_v, y_v (``VOLUME_COMPONENTS``); A receives dV/d(component):
+    J W, y_v z W, -x_v z W, -y_u z W, x_u z W.
     """
-
-    def __init__(self, model: "EnergyModel", F: Fields, Fp: Fields, FD: Fields):
-        super().__init__(model.W, FD)
-        self.F, self.Fp, self.FD = F, Fp, FD
-
-    def offset(self, alpha: float, target: float) -> float:
-        """t with V(P + alpha Dp + t D) = target (NaN if the cubic has no real root)."""
-        F, Fp = self.F, self.Fp
-        parts = [F.S[:, 2] + alpha * Fp.S[:, 2]] + [getattr(F, n)[:, c] + alpha * getattr(Fp, n)[:, c]
-                                                  for n, c in (("Su", 0), ("Su", 1), ("Sv", 0), ("Sv", 1))]
-        return solve_cubic_nearest(self.coefficients(*parts), target)
-
-    def fields(self, alpha: float, t: float) -> Fields:
-        """Fields of P + alpha Dp + t D."""
-        F, Fp, FD = self.F, self.Fp, self.FD
-        out = []
-        for name in ("S", "Su", "Sv"):
-            a = getattr(F, name) + alpha * getattr(Fp, name)
-            a += t * getattr(FD, name)
-            out.append(a)
-        return Fields(*out)
+    z, xu, yu, xv, yv = X
+    J = xu * yv
+    J -= xv * yu
+    zW = z * W
+    sums[2] += np.vdot(zW, J)
+    if A is None:
+        return
+    np.multiply(J, W, out=A[0])
+    np.multiply(yv, zW, out=A[1])
+    np.multiply(xv, zW, out=A[2])
+    np.negative(A[2], out=A[2])
+    np.multiply(yu, zW, out=A[3])
+    np.negative(A[3], out=A[3])
+    np.multiply(xu, zW, out=A[4])
 
 
-def solve_cubic_nearest(coeffs: np.ndarray, target: float) -> float:
-    """The real root t of c0 + c1 t + c2 t^2 + c3 t^3 = target closest to 0 (NaN if none)."""
-    c = np.array(coeffs, dtype=float)
-    c[0] -= target
-    scale = np.abs(c).max()
-    if scale == 0:
-        return 0.0
-    c /= scale
-    while len(c) > 1 and abs(c[-1]) < 1e-14:
-        c = c[:-1]
-    if len(c) == 1:
-        return np.nan
-    roots = np.roots(c[::-1])
-    real = roots[np.abs(roots.imag) <= 1e-9 * np.maximum(1.0, np.abs(roots.real))].real
-    if real.size == 0:
-        return np.nan
-    t = real[np.argmin(np.abs(real))]
-    for _ in range(2):  # polish in the original scaling
-        f = np.polyval(c[::-1], t)
-        df = np.polyval(np.polyder(c[::-1]), t)
-        if df != 0:
-            t -= f / df
-    return float(t)
+def _cross_into(ax, ay, az, bx, by, bz, out: np.ndarray) -> None:
+    """out[0:3] = a x b, componentwise on planes."""
+    np.multiply(ay, bz, out=out[0])
+    out[0] -= az * by
+    np.multiply(az, bx, out=out[1])
+    out[1] -= ax * bz
+    np.multiply(ax, by, out=out[2])
+    out[2] -= ay * bx

@@ -7,9 +7,8 @@ Unknowns: one scalar per control point along a frozen direction (``dofs.NormalDo
    (``preconditioner.sobolev_metric``, factorised once and reused), projected so that it is
    tangent to the volume constraint: p = -H (g - lambda a), lambda = a.Hg / a.Ha (the pressure);
 3. moves along p and restores the volume exactly along a fixed transversal direction: V is a
-   cubic polynomial of the control points, so the restoring offset is the root of a cubic, and
-   the fields at the quadrature nodes are linear in the control points, so trying a step length
-   costs no new products;
+   cubic polynomial of the control points, so the restoring offset is the root of a cubic whose
+   part from that direction alone is computed once per re-base;
 4. accepts the step only if the energy decreased (Armijo on the constrained path), halving it
    otherwise: the energy never increases and the volume is the target to rounding at every step.
 
@@ -19,16 +18,15 @@ spacing they are resampled on the current surface (``resample``), the report's o
 """
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 
 from ..dofs import NormalDofs, flatten_apex_ring
-from ..energy import EnergyModel, Evaluation, Fields, VolumeLine, solve_cubic_nearest
+from ..energy import EnergyModel, Evaluation
 from ..model import Droplet
 from ..preconditioner import Metric, MetricAssembler
 from ..resample import grid_quality, resample
 from .base import Stepper
+from .lbfgs import MetricLBFGS
 
 _ARMIJO = 1e-4
 _MAX_HALVINGS = 30
@@ -47,7 +45,8 @@ class EquilibriumSolver(Stepper):
 
     ``tol`` bounds the constrained gradient in the metric norm relative to the energy,
     sqrt(g_L . H g_L / E): the predicted relative energy decrease of a Newton step is tol^2 / 2.
-    ``points_per_span``: Gauss-Legendre points per knot span (default: exact for the volume).
+    ``points_per_span``: Gauss-Legendre points per knot span of the area and gravity terms (default:
+    the degree); the volume always gets its exact rule.
     """
 
     method = "default"
@@ -105,32 +104,26 @@ class EquilibriumSolver(Stepper):
             self._metric_age = 0
         self.P_ref = self.P.copy()
         self.w = np.zeros(self.dofs.size)
-        self.pairs: deque = deque(maxlen=self.memory)
+        self.lbfgs = MetricLBFGS(self.memory)
         self.spacing = _grid_spacing(self.state.points)
-        self.fields = self.model.fields(self.P)  # re-synchronise the linearly updated fields
-        self.eval = self.model.evaluate(self.P, self.state.physics, fields=self.fields)
+        self.eval = self.model.evaluate(self.P, self.state.physics)
         a = self.dofs.pull_back(self.eval.grad_volume)
         self.h = self.metric.solve(a)  # volume-restoring motion: the metric gradient of V
         self.D = self.dofs.displacement(self.h, self.P.shape)
-        self.fields_D = self.model.fields(self.D)
+        self.volume_D = self.model.volume_along(self.D)
         self.rebases += 1
 
     def _restore_volume(self) -> None:
-        t = self._restoring_offset(self.fields)
+        t = self.volume_D.offset(self.P, self.state.physics.volume)
         if not np.isfinite(t):
             raise ValueError("volume: the target volume cannot be reached from this shape by a smooth "
                              "offset; start from a shape closer to it")
-        self._set_state(self.P + t * self.D, self.fields.plus(self.fields_D, t), self.w + t * self.h)
+        self._set_state(self.P + t * self.D, self.w + t * self.h)
 
-    def _restoring_offset(self, fields: Fields) -> float:
-        """t with V(P + t D) equal to the target volume, from the cubic V(t)."""
-        coeffs = self.model.volume_cubic_fields(fields, self.fields_D)
-        return solve_cubic_nearest(coeffs, self.state.physics.volume)
-
-    def _set_state(self, P: np.ndarray, fields: Fields, w: np.ndarray, ev: Evaluation | None = None) -> None:
-        """Adopt control points P with their fields, unknowns and evaluation."""
-        self.P, self.fields, self.w = P, fields, w
-        self.eval = ev if ev is not None else self.model.evaluate(P, self.state.physics, fields=fields)
+    def _set_state(self, P: np.ndarray, w: np.ndarray, ev: Evaluation | None = None) -> None:
+        """Adopt control points P with their unknowns and evaluation."""
+        self.P, self.w = P, w
+        self.eval = ev if ev is not None else self.model.evaluate(P, self.state.physics)
         self._set_points(P)
 
     def _set_points(self, P: np.ndarray) -> None:
@@ -145,30 +138,6 @@ class EquilibriumSolver(Stepper):
         self.state = self.state.with_points(points, control_points=P)
 
     # -------------------------------------------------------------- quasi-Newton
-    def _apply_inverse(self, G: np.ndarray) -> np.ndarray:
-        """L-BFGS two-loop recursion on the columns of G (ndof, k) at once, H0 = gamma K^-1.
-
-        gamma = s.y / y.K^-1 y of the newest pair (Nocedal & Wright Eq. 7.20 in the K metric); its
-        K^-1 y rides along in the same factorised solve.
-        """
-        Q = G.copy()
-        alphas = []
-        for s, y, rho in reversed(self.pairs):
-            alpha = rho * (s @ Q)
-            alphas.append(alpha)
-            Q -= np.outer(y, alpha)
-        if self.pairs:
-            s_new, y_new, rho_new = self.pairs[-1]
-            R = self.metric.solve(np.column_stack([Q, y_new]))
-            R, Ky = R[:, :-1], R[:, -1]
-            R *= (1.0 / rho_new) / float(y_new @ Ky)
-        else:
-            R = self.metric.solve(Q)
-        for (s, y, rho), alpha in zip(self.pairs, reversed(alphas)):
-            beta = rho * (y @ R)
-            R += np.outer(s, alpha - beta)
-        return R
-
     def _advance(self) -> float:
         residual, status = self._iterate()
         if status == "converged":
@@ -199,7 +168,7 @@ class EquilibriumSolver(Stepper):
         """
         g = self.dofs.pull_back(self.eval.grad_energy)
         a = self.dofs.pull_back(self.eval.grad_volume)
-        Hg, Ha = self._apply_inverse(np.stack([g, a], axis=1)).T
+        Hg, Ha = self.lbfgs.apply(self.metric, np.stack([g, a], axis=1)).T
         lam = (a @ Hg) / (a @ Ha)
         p = -(Hg - lam * Ha)
         slope = float((g - lam * a) @ p)
@@ -208,44 +177,40 @@ class EquilibriumSolver(Stepper):
         if residual < self.tol:
             return residual, "converged"
         if slope >= 0:  # the memory gave an ascent direction: drop it, take the plain metric step
-            self.pairs.clear()
+            self.lbfgs.clear()
             return residual, "retry"
         Dp = self.dofs.displacement(p, self.P.shape)
-        fields_p = self.model.fields(Dp)
         step = min(1.0, _STEP_FRACTION * self.spacing / max(np.abs(p).max(), 1e-300))
         below = False
-        floor = min(-_BELOW_FRACTION * self.spacing, float(self.fields.S[:, 2].min()))
-        line = VolumeLine(self.model, self.fields, fields_p, self.fields_D)
+        floor = min(-_BELOW_FRACTION * self.spacing, self.eval.lowest_z)
         target = self.state.physics.volume
         for _ in range(_MAX_HALVINGS):
-            t = line.offset(step, target)
+            moved = self.P + step * Dp
+            restored = self.volume_D.restore(moved, target)
+            t = restored.t
             if np.isfinite(t):
-                P = self.P + step * Dp + t * self.D
-                trial_fields = line.fields(step, t)
-                if trial_fields.S[:, 2].min() < floor:  # the liquid would sink into the substrate
+                P = moved + t * self.D
+                trial = self.model.evaluate(P, self.state.physics, gradient=False, restored=restored)
+                if trial.lowest_z < floor:  # the liquid would sink into the substrate
                     below = True
                     step *= 0.5
                     continue
-                trial = self.model.evaluate(P, self.state.physics, gradient=False, fields=trial_fields)
                 if np.isfinite(trial.energy) and trial.energy <= energy + _ARMIJO * step * slope:
                     self.model.add_gradient(trial)
-                    self._accept(P, trial_fields, self.w + step * p + t * self.h, trial, g, a, lam)
+                    self._accept(P, self.w + step * p + t * self.h, trial, g, a, lam)
                     return residual, "stepped"
             step *= 0.5
-        if self.pairs or self._metric_age > 0:  # retry with fresh memory and metric before giving up
+        if len(self.lbfgs) or self._metric_age > 0:  # retry with fresh memory and metric before giving up
             self._rebase(metric=True)
             return residual, "retry"
         return residual, "below" if below else "stuck"
 
-    def _accept(self, P: np.ndarray, fields: Fields, w_new: np.ndarray, ev: Evaluation,
+    def _accept(self, P: np.ndarray, w_new: np.ndarray, ev: Evaluation,
                 g_old: np.ndarray, a_old: np.ndarray, lam: float) -> None:
         """Take the step and store the curvature pair of the Lagrangian (at the current pressure)."""
-        s = w_new - self.w
         y = (self.dofs.pull_back(ev.grad_energy) - g_old) - lam * (self.dofs.pull_back(ev.grad_volume) - a_old)
-        sy = float(s @ y)
-        if sy > 1e-12 * np.linalg.norm(s) * np.linalg.norm(y):
-            self.pairs.append((s, y, 1.0 / sy))
-        self._set_state(P, fields, w_new, ev)
+        self.lbfgs.remember(w_new - self.w, y, lam)
+        self._set_state(P, w_new, ev)
 
     def _try_resample(self) -> bool:
         """Redistribute the data points on the current surface and keep the new grid only if it pays.
@@ -255,7 +220,7 @@ class EquilibriumSolver(Stepper):
         otherwise the solver returns to the old grid exactly and resamples less eagerly. Either way
         the reported energy never increases.
         """
-        saved = dict(self.__dict__, pairs=deque(self.pairs, maxlen=self.memory))
+        saved = dict(self.__dict__, lbfgs=self.lbfgs.copy())
         before = self.eval.energy
         self.resamples += 1
         self._metric_age += 1

@@ -1,0 +1,84 @@
+"""The surface's height and tangents at a Gauss-Legendre grid, and the adjoint map back.
+
+The energy needs a few numbers per quadrature node: the height z and components of the tangents
+Su, Sv. Each is linear in the control points P: B_v P_c B_u^T with the values or derivatives of
+the basis at the nodes. ``QuadratureGrid.values(P)`` computes the chosen components with one
+sparse product per direction; ``pull_back`` maps derivatives by those nodal numbers (adjoints)
+back to a derivative by P with the transposed products.
+
+Layout: component-major, ``values[k, j, i]`` at node (u_i, v_j) for component k. Every component
+is a contiguous (Qv, Qu) plane, and kernels walk the planes in row blocks of about ``BLOCK_NODES``
+nodes (``blocks``): a block's temporaries then stay in the core's L2 cache, which makes numpy's
+elementwise passes 2-3x faster than over whole planes.
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..nurbs.basis import basis_matrices
+from ..nurbs.quadrature import span_rule
+
+BLOCK_NODES = 12288
+
+# component name -> (coordinate, derivative direction): S, Su or Sv
+_KINDS = {"z": (2, "S"), "xu": (0, "Su"), "yu": (1, "Su"), "zu": (2, "Su"),
+          "xv": (0, "Sv"), "yv": (1, "Sv"), "zv": (2, "Sv")}
+
+
+class QuadratureGrid:
+    """Tensor Gauss-Legendre nodes of a lofting with the basis products to and from them.
+
+    ``points_per_span`` points per knot span in u and in v; a periodic v basis is folded onto the
+    nv distinct control columns. ``components`` names the nodal numbers, from ``z, xu, yu, zu,
+    xv, yv, zv``. ``W`` (Qv, Qu) holds the product weights (parameter units).
+    """
+
+    def __init__(self, lofter, degree: int, shape: tuple[int, int], points_per_span: int,
+                 components: tuple[str, ...]):
+        nu, nv = shape
+        self.shape, self.components = shape, tuple(components)
+        xu, wu = span_rule(lofter.knots_u, degree, points_per_span)
+        xv, wv = span_rule(lofter.knots_v, degree, points_per_span)
+        self.nodes_u, self.nodes_v = xu, xv
+        self.W = wv[:, None] * wu[None, :]
+        Qv, Qu = self.W.shape
+        rows = max(1, BLOCK_NODES // Qu)
+        self.blocks = [slice(j, min(j + rows, Qv)) for j in range(0, Qv, rows)]
+        fold_v = nv if lofter.periodic_v else None
+        Bu = basis_matrices(degree, lofter.knots_u, xu, 1, sparse=True)  # values, d/du: (Qu, nu)
+        Bv = basis_matrices(degree, lofter.knots_v, xv, 1, fold=fold_v, sparse=True)  # (Qv, nv)
+        kinds = [_KINDS[name] for name in self.components]
+        self._coords = np.array([c for c, _ in kinds])
+        self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
+        v_order = [int(kind == "Sv") for _, kind in kinds]
+        self._Bu, self._BuT = Bu, [B.T.tocsr() for B in Bu]
+        self._forward_v = sp.block_diag([Bv[k] for k in v_order], format="csr")
+        self._backward_v = sp.block_diag([Bv[k].T for k in v_order], format="csr")
+
+    def values(self, P: np.ndarray) -> np.ndarray:
+        """The nodal components (k, Qv, Qu) of control points P (nu, nv, 3)."""
+        nu, nv = self.shape
+        Qu = self.nodes_u.size
+        Pt = np.ascontiguousarray(P.transpose(1, 2, 0)).reshape(nv * 3, nu)  # rows (l, c)
+        T = [(B @ Pt.T).T.reshape(nv, 3, Qu) for B in self._Bu]  # u-contracted: T[l, c, i]
+        stacked = np.empty((len(self.components), nv, Qu))
+        for k, (c, order) in enumerate(zip(self._coords, self._u_order)):
+            stacked[k] = T[order][:, c]
+        return (self._forward_v @ stacked.reshape(-1, Qu)).reshape(len(self.components), -1, Qu)
+
+    def pull_back(self, adjoints: np.ndarray) -> np.ndarray:
+        """d(quantity)/dP (nu, nv, 3) from its derivatives by the nodal components (k, Qv, Qu)."""
+        nu, nv = self.shape
+        Qu = self.nodes_u.size
+        U = (self._backward_v @ adjoints.reshape(-1, Qu)).reshape(-1, nv, Qu)  # (k, nv, Qu)
+        grad = np.zeros((nu, nv, 3))
+        for order in (0, 1):
+            picked = np.flatnonzero(self._u_order == order)
+            if picked.size == 0:
+                continue
+            G = self._BuT[order] @ np.ascontiguousarray(U[picked].transpose(2, 0, 1)).reshape(Qu, -1)
+            G = G.reshape(nu, picked.size, nv)
+            for k, comp in enumerate(picked):
+                grad[:, :, self._coords[comp]] += G[:, k]
+        return grad

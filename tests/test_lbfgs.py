@@ -1,0 +1,69 @@
+"""The compact L-BFGS against the textbook two-loop recursion (Nocedal & Wright Alg. 7.4)."""
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from engine.droplet.solvers.lbfgs import MetricLBFGS
+
+
+class _Metric:
+    def __init__(self, K):
+        self.K = K
+        self._lu = spla.splu(K.tocsc())
+
+    def solve(self, g):
+        return self._lu.solve(g)
+
+
+def _two_loop(pairs, K, G):
+    """H G with H0 = gamma K^-1, gamma = s.y / y.K^-1 y of the newest pair."""
+    Q = G.copy()
+    alphas = []
+    for s, y in reversed(pairs):
+        alpha = (s @ Q) / (s @ y)
+        alphas.append(alpha)
+        Q -= np.outer(y, alpha)
+    s, y = pairs[-1]
+    R = (s @ y) / (y @ np.linalg.solve(K, y)) * np.linalg.solve(K, Q)
+    for (s, y), alpha in zip(pairs, reversed(alphas)):
+        beta = (y @ R) / (s @ y)
+        R += np.outer(s, alpha - beta)
+    return R
+
+
+def test_compact_form_equals_the_two_loop_recursion():
+    rng = np.random.default_rng(0)
+    n = 40
+    A = rng.standard_normal((n, n))
+    K = sp.csr_matrix(A @ A.T + n * np.eye(n))
+    Hess = np.diag(rng.uniform(1, 10, n))  # the quadratic whose curvature the pairs sample
+    metric = _Metric(K)
+    lbfgs = MetricLBFGS(memory=4)
+    x = rng.standard_normal(n)
+    a_dir = rng.standard_normal(n)
+    pairs = []
+    for step in range(7):
+        g, a = Hess @ x, a_dir + 0.1 * x  # gradients of the objective and of a constraint
+        G = np.column_stack([g, a])
+        HG = lbfgs.apply(metric, G)
+        if pairs:
+            np.testing.assert_allclose(HG, _two_loop(pairs[-4:], K.toarray(), G), rtol=1e-9, atol=1e-12)
+        else:
+            np.testing.assert_allclose(HG, np.linalg.solve(K.toarray(), G), rtol=1e-9)
+        lam = 0.3
+        s = -0.1 * HG[:, 0]
+        x_new = x + s
+        y = (Hess @ x_new - g) - lam * ((a_dir + 0.1 * x_new) - a)
+        lbfgs.remember(s, y, lam)
+        pairs.append((s, y))
+        x = x_new
+    assert len(lbfgs) == 4  # the pair of the last step waits for the next apply
+
+
+def test_pairs_without_positive_curvature_are_skipped():
+    lbfgs = MetricLBFGS(memory=3)
+    metric = _Metric(sp.identity(3, format="csr"))
+    lbfgs.apply(metric, np.eye(3)[:, :2])
+    lbfgs.remember(np.array([1.0, 0, 0]), np.array([-1.0, 0, 0]), 0.0)
+    lbfgs.apply(metric, np.eye(3)[:, :2])
+    assert len(lbfgs) == 0
