@@ -8,8 +8,6 @@ difference of gradients, and K^-1 of both gradients was computed when they were 
 """
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 from scipy.linalg import solve_triangular
 
@@ -23,43 +21,56 @@ class MetricLBFGS:
 
     def __init__(self, memory: int):
         self.memory = int(memory)
-        self.pairs: deque = deque(maxlen=self.memory)  # (s, y, K^-1 y)
+        self._S = self._Y = self._KY = None  # (memory, ndof) ring buffers, oldest row first
+        self._count = 0
         self._pending = None  # (s, y, lam, K^-1 [g, a] at the step's start) awaiting K^-1 y
         self._last = None
 
     def __len__(self) -> int:
-        return len(self.pairs)
+        return self._count
 
     def clear(self) -> None:
-        self.pairs.clear()
+        self._count = 0
         self._pending = None
 
     def copy(self) -> "MetricLBFGS":
         other = MetricLBFGS(self.memory)
-        other.pairs = deque(self.pairs, maxlen=self.memory)
-        other._pending, other._last = self._pending, self._last
+        if self._S is not None:
+            other._S, other._Y, other._KY = self._S.copy(), self._Y.copy(), self._KY.copy()
+        other._count, other._pending, other._last = self._count, self._pending, self._last
         return other
+
+    def _append(self, s: np.ndarray, y: np.ndarray, Ky: np.ndarray) -> None:
+        if self._S is None or self._S.shape[1] != s.size:
+            self._S, self._Y, self._KY = (np.empty((self.memory, s.size)) for _ in range(3))
+            self._count = 0
+        if self._count == self.memory:  # drop the oldest pair
+            for B in (self._S, self._Y, self._KY):
+                B[:-1] = B[1:]
+            self._count -= 1
+        k = self._count
+        self._S[k], self._Y[k], self._KY[k] = s, y, Ky
+        self._count += 1
 
     def apply(self, metric, G: np.ndarray) -> np.ndarray:
         """H G for the columns G = [g, a] (ndof, 2) at the current point."""
         KG = metric.solve(G)
         if self._pending is not None:
             s, y, lam, KG_old = self._pending
-            Ky = (KG[:, 0] - KG_old[:, 0]) - lam * (KG[:, 1] - KG_old[:, 1])
-            self.pairs.append((s, y, Ky))
+            self._append(s, y, (KG[:, 0] - KG_old[:, 0]) - lam * (KG[:, 1] - KG_old[:, 1]))
             self._pending = None
         self._last = KG
-        if not self.pairs:
+        m = self._count
+        if m == 0:
             return KG
-        S, Y, KY = (np.column_stack(c) for c in zip(*self.pairs))
-        s_new, y_new, Ky_new = self.pairs[-1]
-        gamma = float(s_new @ y_new) / float(y_new @ Ky_new)
-        STY = S.T @ Y
+        S, Y, KY = self._S[:m], self._Y[:m], self._KY[:m]  # rows are the pairs
+        gamma = float(S[-1] @ Y[-1]) / float(Y[-1] @ KY[-1])
+        STY = S @ Y.T
         R = np.triu(STY)
-        middle = np.diag(np.diag(STY)) + gamma * (Y.T @ KY)
-        RinvSG = solve_triangular(R, S.T @ G)
-        top = solve_triangular(R, middle @ RinvSG - gamma * (KY.T @ G), trans="T")
-        return gamma * KG + S @ top - gamma * (KY @ RinvSG)
+        middle = np.diag(np.diag(STY)) + gamma * (Y @ KY.T)
+        RinvSG = solve_triangular(R, S @ G)
+        top = solve_triangular(R, middle @ RinvSG - gamma * (KY @ G), trans="T")
+        return gamma * KG + S.T @ top - gamma * (KY.T @ RinvSG)
 
     def remember(self, s: np.ndarray, y: np.ndarray, lam: float) -> None:
         """Store the step s and gradient change y of an accepted step (skipped unless s.y > 0)."""
