@@ -237,8 +237,8 @@ class EquilibriumSolver(Stepper):
         counters = (self.resamples, self.rebases, self._final_resamples)
         self.__dict__.update(saved)
         self.resamples, self.rebases, self._final_resamples = counters
-        self.rejected_resamples += 1
-        self._resample_quality *= 2.0
+        self.rejected_resamples += 1  # wait until the grid is twice as drifted as now before trying again
+        self._resample_quality = 2.0 * max(self._resample_quality, grid_quality(self.state))
         return False
 
     def _energy_volume(self) -> tuple[float, float]:
