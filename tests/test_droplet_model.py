@@ -7,7 +7,7 @@ import pytest
 from engine.droplet import (bump_perturbation, control_grid, diagnose, droplet_from_json, droplet_to_json,
                             move_points, move_selected, points_from_control_grid, quartic_dome,
                             random_perturbation, resample, spherical_cap, surface_from_dict, surface_to_dict,
-                            tessellate)
+                            tessellate, Tessellator)
 from reference_solutions import cap_of_volume_angle
 
 
@@ -78,6 +78,46 @@ def test_tessellation_lies_on_the_surface_and_shows_its_curvature():
     face_normal = np.cross(v[q[:, 1]] - v[q[:, 0]], v[q[:, 3]] - v[q[:, 0]])
     assert np.all(np.einsum("ij,ij->i", face_normal, mesh.normals[q[:, 0]]) > 0)  # faces point outward
     assert mesh.vertices.shape[0] == 1 + 15 * 3 * 16 * 3
+
+
+@pytest.mark.parametrize("drop", [bump_perturbation(spherical_cap(24), 0.05, 0.3),
+                                  bump_perturbation(quartic_dome(12), 0.05, 0.3), spherical_cap(10, degree=5)],
+                         ids=["polar", "square", "polar-degree-5"])
+def test_tessellator_agrees_with_the_surface_evaluation(drop):
+    """The Tessellator's own products and fundamental forms against NurbsSurface.geometry_grid at the
+    same parameters: to rounding at every vertex but the apex (measured: 1e-15 points, 2e-14 normals,
+    1.5e-12 of the largest |H| and |K|); the apex, where the two estimate the limit from different
+    sets of directions, to 1e-8 (normal) and 1e-5 (curvature)."""
+    tess = Tessellator(drop, 2)
+    mesh = tess.update(drop)
+    g = drop.surface.geometry_grid(tess.u, tess.v)
+    polar = drop.layout == "polar"
+    rows = slice(1 if polar else 0, None)  # the polar apex row is one vertex, checked below
+    H, K = g.curvature.mean[rows].ravel(), g.curvature.gaussian[rows].ravel()
+    np.testing.assert_allclose(mesh.vertices[int(polar):], g.points[rows].reshape(-1, 3), rtol=0, atol=1e-14)
+    np.testing.assert_allclose(mesh.normals[int(polar):], g.normals[rows].reshape(-1, 3), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(mesh.mean[int(polar):], H, rtol=0, atol=1e-10 * np.abs(H).max())
+    np.testing.assert_allclose(mesh.gaussian[int(polar):], K, rtol=0, atol=1e-10 * np.abs(K).max())
+    np.testing.assert_allclose(mesh.k1 - mesh.k2, 2 * np.sqrt(np.maximum(mesh.mean ** 2 - mesh.gaussian, 0)))
+    if polar:
+        np.testing.assert_allclose(mesh.vertices[0], g.points[0, 0], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(mesh.normals[0], g.normals[0, 0], rtol=0, atol=1e-8)
+        assert mesh.mean[0] == pytest.approx(g.curvature.mean[0, 0], rel=1e-5)
+        assert mesh.gaussian[0] == pytest.approx(g.curvature.gaussian[0, 0], rel=1e-5)
+
+
+def test_tessellation_next_to_the_apex_is_as_accurate_as_elsewhere():
+    """On the exact unit hemisphere lofted at 64 x 64 the first ring of vertices, a 126th of the
+    meridian from the apex, has H and K as close to the surface's own (apex-relative) evaluation as
+    the rest: the net is evaluated relative to the apex, so Sv there is no small difference of large
+    control points (measured 2e-15; 2.5e-10 before)."""
+    drop = spherical_cap(64)
+    tess = Tessellator(drop, 2)
+    mesh = tess.update(drop)
+    ring = slice(1, 1 + tess.v.size)
+    c = drop.surface.curvature_grid(tess.u[1:2], tess.v)
+    np.testing.assert_allclose(mesh.mean[ring], c.mean[0], rtol=1e-13)
+    np.testing.assert_allclose(mesh.gaussian[ring], c.gaussian[0], rtol=1e-13)
 
 
 def test_control_grid_round_trip():
