@@ -81,8 +81,8 @@ def test_tessellation_lies_on_the_surface_and_shows_its_curvature():
 
 
 @pytest.mark.parametrize("drop", [bump_perturbation(spherical_cap(24), 0.05, 0.3),
-                                  bump_perturbation(quartic_dome(12), 0.05, 0.3), spherical_cap(10, degree=5)],
-                         ids=["polar", "square", "polar-degree-5"])
+                                  bump_perturbation(quartic_dome(12), 0.05, 0.3),
+                                  spherical_cap(10, degree=5)], ids=["polar", "square", "polar-degree-5"])
 def test_tessellator_agrees_with_the_surface_evaluation(drop):
     """The Tessellator's own products and fundamental forms against NurbsSurface.geometry_grid at the
     same parameters: to rounding at every vertex but the apex (measured: 1e-15 points, 2e-14 normals,

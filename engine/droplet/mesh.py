@@ -13,7 +13,9 @@ droplet's 16 129 vertices.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Callable
 
 import numpy as np
 import scipy.sparse as sp
@@ -28,15 +30,21 @@ _PAIRS = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
 
 @dataclass
 class SurfaceMesh:
-    """vertices (N, 3); quads (F, 4) and triangles (T, 3) as vertex indices; per-vertex unit
-    normals (N, 3), mean and gaussian curvature (N,). The principal curvatures k1 >= k2 (N,)
-    follow from H and K on first use (a display that colours by H or K never pays for them)."""
+    """vertices (N, 3); quads (F, 4) and triangles (T, 3) as vertex indices; per-vertex mean and
+    gaussian curvature (N,). The unit normals (N, 3) and the principal curvatures k1 >= k2 (N,) are
+    derived on first use (``unit_normals`` computes the normals): a display that lets its host shade
+    the mesh and colours it by H or K never pays for them."""
     vertices: np.ndarray
     quads: np.ndarray
     triangles: np.ndarray
-    normals: np.ndarray
     mean: np.ndarray
     gaussian: np.ndarray
+    unit_normals: Callable[[], np.ndarray] = field(repr=False, compare=False)
+
+    @cached_property
+    def normals(self) -> np.ndarray:
+        """Su x Sv normalised (N, 3), pointing out of the liquid; the limit at a polar apex."""
+        return self.unit_normals()
 
     @property
     def k1(self) -> np.ndarray:
@@ -69,13 +77,14 @@ def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.einsum("c...,c...->...", a, b)
 
 
-def _normal_and_curvature(su, sv, suu, suv, svv) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Unit normals (3, ...), mean and Gaussian curvature (...) from coordinate-first derivatives.
+def _normal_and_curvature(su, sv, suu, suv, svv) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Raw normals n = Su x Sv (3, ...), their lengths |n|, mean and Gaussian curvature (...) from
+    coordinate-first derivatives.
 
     The fundamental forms of ``engine.geometry`` (same sign convention), but with the second ones
-    taken against the raw normal n = Su x Sv: |n|^2 = E G - F^2, so L = Suu.n / |n| and
-    H = -(E N - 2 F M + G L) / (2 |n|^3), K = (L N - M^2) / |n|^4 need no normalised copy of n.
-    A degenerate point (n = 0) gets a zero normal and NaN curvature.
+    taken against n itself: |n|^2 = E G - F^2, so L = Suu.n / |n| and H = -(E N - 2 F M + G L) /
+    (2 |n|^3), K = (L N - M^2) / |n|^4 need no normalised copy of n. A degenerate point (n = 0)
+    gets NaN curvature.
     """
     n = _cross(su, sv)
     det = _dot(n, n)
@@ -85,7 +94,12 @@ def _normal_and_curvature(su, sv, suu, suv, svv) -> tuple[np.ndarray, np.ndarray
     with np.errstate(divide="ignore", invalid="ignore"):
         gaussian = (L * N - M * M) / (det * det)
         mean = (2.0 * F * M - E * N - G * L) / (2.0 * det * length)
-    return np.divide(n, length, out=np.zeros_like(n), where=length > 0), mean, gaussian
+    return n, length, mean, gaussian
+
+
+def _normalized(n: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """Coordinate-first vectors (3, ...) divided by their ``length``; zero vectors stay zero."""
+    return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
 
 
 class Tessellator:
@@ -145,20 +159,20 @@ class Tessellator:
         origin = P[0, 0] if self.layout == "polar" else np.zeros(3)
         P = P - origin
         D = self._derivatives(P)
-        D[0, 0] = D[0, 0] + origin[:, None, None]
+        D[0, 0] += origin[:, None, None]  # in place: D[0, 0] is a view of a table of this call's own
         su, sv = D[1, 0], D[0, 1]
-        normal, H, K = _normal_and_curvature(su, sv, D[2, 0], D[1, 1], D[0, 2])
+        n, length, H, K = _normal_and_curvature(su, sv, D[2, 0], D[1, 1], D[0, 2])
         if self.layout != "polar":
-            return SurfaceMesh(self._per_vertex(D[0, 0]), self.quads, self.triangles, self._per_vertex(normal),
-                               self._per_vertex(H), self._per_vertex(K))
+            return SurfaceMesh(self._per_vertex(D[0, 0]), self.quads, self.triangles, self._per_vertex(H),
+                               self._per_vertex(K), lambda: self._per_vertex(_normalized(n, length)))
         # one apex vertex (row u = 0 collapsed): the mean of the limit normals Su x Suv over the
         # directions leaving it, and the curvature of the normal sections along those directions
-        tangents, twist, second = su[:, 0].T, D[1, 1][:, 0].T, D[2, 0][:, 0].T
-        apex_normal = unit(np.mean(unit(np.cross(tangents, twist)), axis=0))
-        apex = curvature_from_normal_sections(apex_normal, tangents, second)
+        limits = _cross(su[:, 0], D[1, 1][:, 0])
+        apex_normal = unit(_normalized(limits, np.sqrt(_dot(limits, limits))).mean(axis=1))
+        apex = curvature_from_normal_sections(apex_normal, su[:, 0].T, D[2, 0][:, 0].T)
         return SurfaceMesh(self._per_vertex(D[0, 0], D[0, 0][:, 0, 0]), self.quads, self.triangles,
-                           self._per_vertex(normal, apex_normal), self._per_vertex(H, apex.mean),
-                           self._per_vertex(K, apex.gaussian))
+                           self._per_vertex(H, apex.mean), self._per_vertex(K, apex.gaussian),
+                           lambda: self._per_vertex(_normalized(n, length), apex_normal))
 
     def _derivatives(self, P: np.ndarray) -> dict:
         """{(k, l): d^(k+l) S / du^k dv^l} for k + l <= 2 on the sample grid, coordinates first
@@ -177,14 +191,19 @@ class Tessellator:
 
     def _per_vertex(self, field: np.ndarray, apex=None) -> np.ndarray:
         """A field on the sample grid, (3, Nu, Nv) or (Nu, Nv), as one row per mesh vertex, (N, 3) or
-        (N,); the polar layout's collapsed first row becomes the single vertex ``apex``."""
+        (N,); the polar layout's collapsed first row becomes the single vertex ``apex``. Vectors are
+        copied one coordinate at a time (twice as fast as one copy through the moved axis)."""
+        first = 1 if self.layout == "polar" else 0
+        Nu, Nv = self.u.size, self.v.size
+        out = np.empty((first + (Nu - first) * Nv,) + field.shape[:-2])
+        if first:
+            out[0] = apex
+        grid = out[first:].reshape((Nu - first, Nv) + field.shape[:-2])
         if field.ndim == 3:
-            field = np.moveaxis(field, 0, -1)
-        if self.layout != "polar":
-            return field.reshape((-1,) + field.shape[2:])
-        out = np.empty((self.vertex_count,) + field.shape[2:])
-        out[0] = apex
-        out[1:].reshape(field[1:].shape)[...] = field[1:]
+            for c in range(field.shape[0]):
+                grid[..., c] = field[c, first:]
+        else:
+            grid[...] = field[first:]
         return out
 
 
