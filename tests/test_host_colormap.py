@@ -45,6 +45,35 @@ def test_two_slope_normalisation_puts_the_mean_at_the_neutral_colour():
     np.testing.assert_allclose(rgba, ref, atol=1e-6)
 
 
+def test_tabulated_map_is_the_exact_map_to_4e6():
+    """diverging_rgba interpolates a table of 1024 intervals in linear RGB; the exact map interpolates
+    Moreland's nine sRGB control colours and converts each value. They agree to 4e-6 everywhere
+    (measured 3.1e-6, a thousandth of an 8-bit step) and to float32 rounding at the control colours."""
+    from engine.host.colormap import _COOL_WARM_SRGB as control
+    t = np.linspace(0.0, 1.0, 100001)
+    x = t * 8
+    i = np.minimum(x.astype(int), 7)
+    f = (x - i)[:, None]
+    exact = srgb_to_linear((1 - f) * control[i] + f * control[i + 1])
+    rgba = diverging_rgba(t, 0.0, 0.5, 1.0)
+    assert np.abs(rgba[:, :3] - exact).max() < 4e-6
+    nodes = np.arange(9) * 12500  # t = k / 8
+    np.testing.assert_allclose(rgba[nodes, :3], srgb_to_linear(control), rtol=0, atol=1e-7)
+    np.testing.assert_array_equal(rgba[:, 3], 1.0)
+
+
+@pytest.mark.parametrize("low, center, high, values, t", [
+    (0.0, 0.0, 1.0, [-1.0, -1e-300, 0.0, 0.5, 2.0], [0.0, 0.0, 0.5, 0.75, 1.0]),   # no lower half
+    (0.0, 1.0, 1.0, [-1.0, 0.5, 1.0, 1.0 + 1e-12, 3.0], [0.0, 0.25, 0.5, 1.0, 1.0]),  # no upper half
+    (0.0, 0.5, 1.0, [np.nan, np.inf, -np.inf], [0.5, 1.0, 0.0]),
+])
+def test_empty_half_saturates_and_non_finite_values_are_placed(low, center, high, values, t):
+    """A fixed range with the mean clamped to one end has an empty half: every value beyond the mean
+    on that side saturates; NaN is neutral, +-inf the ends."""
+    np.testing.assert_allclose(diverging_rgba(np.array(values), low, center, high),
+                               diverging_rgba(np.array(t), 0.0, 0.5, 1.0), rtol=0, atol=1e-7)
+
+
 def test_lightness_rises_to_the_mean_and_falls_after_it():
     # a diverging map's defining property: luminance (Rec. 709 weights on linear RGB) peaks at the centre
     v = np.linspace(-1, 1, 201)

@@ -5,7 +5,10 @@ Visualization, 2009), sampled at nine control colours in sRGB and interpolated l
 them. It is normalised in two halves (like a two-slope norm): the low end of the range maps to
 full blue, the mean to the neutral middle, the high end to full red, so the mean is always the
 neutral colour even when the range is lopsided. Colours are returned in linear RGB (what
-Blender's FLOAT_COLOR attributes store), with alpha 1.
+Blender's FLOAT_COLOR attributes store), with alpha 1. The map is tabulated in linear RGB at 1024
+intervals and interpolated linearly (within 4e-6 of the exact map, a thousandth of an 8-bit step):
+every display update colours each vertex, and the sRGB transfer function's power was most of that
+cost.
 
 Range: "auto" spans the field's 2nd to 98th percentile (a few spikes, typically at the contact
 line of a perturbed droplet, would otherwise wash the rest of the surface out to white), but at
@@ -90,25 +93,49 @@ def legend_for(values: np.ndarray, kind: str = "mean", mode: str = "auto",
     return ColorLegend(kind, low, center, high)
 
 
+def _cool_warm_linear(t: np.ndarray) -> np.ndarray:
+    """The exact map: linear RGB (N, 3) at t in [0, 1], interpolated in sRGB between the control colours."""
+    x = t * (len(_COOL_WARM_SRGB) - 1)
+    i = np.minimum(x.astype(int), len(_COOL_WARM_SRGB) - 2)
+    f = (x - i)[:, None]
+    return srgb_to_linear((1 - f) * _COOL_WARM_SRGB[i] + f * _COOL_WARM_SRGB[i + 1])
+
+
+_TABLE_INTERVALS = 1024  # a multiple of 8: every control colour is a node, so no kink lies inside an interval
+_TABLE = np.ones((_TABLE_INTERVALS + 1, 4), dtype=np.float32)  # linear RGBA at t = k / 1024, and the
+_TABLE[:, :3] = _cool_warm_linear(np.linspace(0.0, 1.0, _TABLE_INTERVALS + 1))  # step to the next node
+_TABLE_STEP = np.diff(_TABLE, axis=0)
+
+
 def diverging_rgba(values: np.ndarray, low: float, center: float, high: float) -> np.ndarray:
     """Linear RGBA float32 (N, 4) for ``values``: low -> blue, center -> neutral, high -> red."""
     v = np.asarray(values, dtype=float).ravel()
     scale = max(abs(low), abs(high), abs(center), 1e-300)
-    t = np.full(v.shape, 0.5)
     if high - low > _RELATIVE_FLAT * scale:
-        below = center - low
-        above = high - center
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t_lo = 0.5 - 0.5 * (center - v) / below if below > 0 else np.zeros_like(v)
-            t_hi = 0.5 + 0.5 * (v - center) / above if above > 0 else np.ones_like(v)
-        t = np.where(v < center, t_lo, np.where(v > center, t_hi, 0.5))
-    t = np.clip(np.nan_to_num(t, nan=0.5), 0.0, 1.0)
-    x = t * (len(_COOL_WARM_SRGB) - 1)
-    i = np.minimum(x.astype(int), len(_COOL_WARM_SRGB) - 2)
-    f = (x - i)[:, None]
-    srgb = (1 - f) * _COOL_WARM_SRGB[i] + f * _COOL_WARM_SRGB[i + 1]
-    rgba = np.ones((v.size, 4), dtype=np.float32)
-    rgba[:, :3] = srgb_to_linear(srgb)
+        below, above = center - low, high - center
+        d = v - center
+        # half the map per half of the range: t = 0.5 + d / (2 above) above the centre, d / (2 below) below
+        with np.errstate(invalid="ignore"):  # inf * 0 in an empty half: set below
+            t = np.maximum(d, 0.0)
+            t *= 0.5 / above if above > 0 else 0.0
+            lower = np.minimum(d, 0.0)
+            lower *= 0.5 / below if below > 0 else 0.0
+        t += lower
+        t += 0.5
+        if not above > 0:  # an empty half (a fixed range with the mean clamped to its end) saturates
+            t[d > 0] = 1.0
+        if not below > 0:
+            t[d < 0] = 0.0
+        np.copyto(t, 0.5, where=np.isnan(t))  # NaN curvature (a degenerate point): neutral
+        np.clip(t, 0.0, 1.0, out=t)
+    else:
+        t = np.full(v.shape, 0.5)
+    x = t * _TABLE_INTERVALS
+    i = np.minimum(x.astype(np.intp), _TABLE_INTERVALS - 1)
+    step = np.take(_TABLE_STEP, i, axis=0)
+    step *= (x - i).astype(np.float32)[:, None]
+    rgba = np.take(_TABLE, i, axis=0)
+    rgba += step
     return rgba
 
 
