@@ -7,12 +7,11 @@ FIRST axis, shape (3,) + points: each coordinate is then a plain (Nu, Nv) array,
 differential geometry downstream (cross and dot products written out per coordinate) free of
 strided last-axis arithmetic.
 
-- Tensor grids: S_kl = B_u^(k) (P B_v^(l)T). The basis matrices of all derivative orders are
-  stacked into one CSR matrix per direction (p + 1 non-zeros per row; dense when degree + 1
-  exceeds a quarter of the control points, as at the report's degree 99), so a whole table takes
-  one sparse-times-dense product along v and one along u per order l: few, large products. At
-  these sizes the cost is not the arithmetic but Python overhead and the page faults of fresh
-  output arrays (each new megabyte costs ~0.25 ms), which is what the stacking keeps down.
+- Tensor grids: S_kl = B_u^(k) (P B_v^(l)T), one product along v for all orders l and one along
+  u per order l for all orders k. The basis of each direction is kept as dense bands over the few
+  control points each run of parameters touches (:class:`Basis`), so every product is a handful
+  of small BLAS products. At these sizes the cost is not the arithmetic but Python overhead and
+  the page faults of fresh output arrays (each new megabyte costs ~0.25 ms).
 - Scattered points: gather each point's (p + 1) x (q + 1) local control points and contract.
 Neither loops over points in Python.
 """
@@ -21,7 +20,6 @@ from __future__ import annotations
 from math import comb
 
 import numpy as np
-import scipy.sparse as sp
 
 from .basis import _ders_basis, _find_span
 
@@ -37,52 +35,72 @@ def v_major(net: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(net.transpose(1, 0, 2)).reshape(nv, nu * c)
 
 
+BAND = 16  # parameters per dense band of a Basis
+
+
 class Basis:
-    """Basis functions of orders 0..order at ``count`` parameters, stacked: row k * count + i holds
-    d^k N_j / dt^k (t_i). :meth:`orders` gives the rows of orders 0..k as a CSR matrix (dense for
-    a dense basis); :meth:`block` the same basis restricted to parameters start..stop, without
-    re-evaluating anything."""
+    """Basis functions of orders 0..order at ``count`` parameters, as dense bands.
+
+    Each run of ``BAND`` consecutive parameters is stored densely over the ``width`` control
+    points from its first one: ``dense[i, k, j]`` = d^k N_(first + j) / dt^k at parameter i.
+    Sorted parameters touch few control points (about BAND n / count + p + 1 of the n), so
+    :meth:`product`, the basis matrix times a right-hand side, is one small dense product per
+    run, which BLAS does several times faster than a sparse product does its p + 1 non-zeros per
+    row (and without scipy's per-call cost). A dense basis (degree + 1 near n, as at the report's
+    degree 99) is one band as wide as the net. :meth:`block` gives the basis at parameters
+    start..stop without re-evaluating anything.
+    """
 
     def __init__(self, degree: int, knots: np.ndarray, t: np.ndarray, order: int):
         n = knots.size - degree - 1
         t = np.clip(t, knots[degree], knots[n])
         span = _find_span(degree, knots, n, t)
-        self.values = np.ascontiguousarray(_ders_basis(degree, knots, span, t, order).transpose(1, 0, 2))
-        self.cols = span[:, None] - degree + np.arange(degree + 1)  # (N, p + 1)
-        self.n, self.dense = n, not 4 * (degree + 1) < n
+        self.dense, self.runs = _bands(_ders_basis(degree, knots, span, t, order), span - degree, n)
         self.count, self.order = t.size, order
-        self._orders: dict = {}
 
     def block(self, start: int, stop: int) -> "Basis":
         part = object.__new__(Basis)
-        part.values, part.cols = self.values[:, start:stop], self.cols[start:stop]
-        part.n, part.dense, part.order, part._orders = self.n, self.dense, self.order, {}
-        part.count = part.cols.shape[0]
+        part.dense = self.dense[start:stop]
+        part.count, part.order = part.dense.shape[0], self.order
+        part.runs = [(max(a, start) - start, min(b, stop) - start, first)
+                     for a, b, first in self.runs if a < stop and b > start]
         return part
 
-    def orders(self, k: int):
-        """The stacked rows of orders 0..k, (k + 1) * count x n."""
-        if k not in self._orders:
-            values = self.values[:k + 1]
-            K, N, width = values.shape
-            if self.dense:
-                matrix = np.zeros((K, N, self.n))
-                matrix[:, np.arange(N)[:, None], self.cols] = values
-                matrix = matrix.reshape(K * N, self.n)
-            else:
-                matrix = sp.csr_matrix((values.ravel(), np.tile(self.cols.ravel(), K),
-                                        np.arange(0, values.size + 1, width)), shape=(K * N, self.n))
-            self._orders[k] = matrix
-        return self._orders[k]
+    def product(self, k: int, rhs: np.ndarray) -> np.ndarray:
+        """The basis rows of orders 0..k times ``rhs`` (n, m): (k + 1, count, m) (a view)."""
+        dense = self.dense if k == self.order else np.ascontiguousarray(self.dense[:, :k + 1])
+        N, K, width = dense.shape
+        out = np.empty((N, K, rhs.shape[1]))
+        for start, stop, first in self.runs:
+            np.matmul(dense[start:stop].reshape(-1, width), rhs[first:first + width],
+                      out=out[start:stop].reshape(-1, rhs.shape[1]))
+        return out.transpose(1, 0, 2)
+
+
+def _bands(values: np.ndarray, first_col: np.ndarray, n: int) -> tuple[np.ndarray, list]:
+    """The bands of :class:`Basis` from the non-zero basis values (N, K, p + 1) of each parameter
+    and the index of its first non-zero function (N,): dense (N, K, width) and the runs,
+    [(start, stop, first control point)], one width for all (the last runs shifted back)."""
+    N, K, nonzero = values.shape
+    if N == 0:
+        return np.zeros((0, K, nonzero)), []
+    starts = np.arange(0, N, BAND)
+    lo = np.minimum.reduceat(first_col, starts)
+    width = int((np.maximum.reduceat(first_col, starts) - lo).max()) + nonzero
+    lo = np.minimum(lo, n - width)
+    dense = np.zeros((N, K, width))
+    offset = (first_col - np.repeat(lo, BAND)[:N])[:, None] + np.arange(nonzero)
+    dense[np.arange(N)[:, None, None], np.arange(K)[:, None], offset[:, None, :]] = values
+    return dense, [(int(a), min(int(a) + BAND, N), int(first)) for a, first in zip(starts, lo)]
 
 
 def v_stage(net_v: np.ndarray, shape: tuple, bv: Basis, L: int) -> np.ndarray:
     """The net contracted along v for orders 0..L-1: rows[l] = (B_v^(l) P) arranged (nu, c * Nv).
 
-    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c). One product for all orders.
+    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c).
     """
     nu, _, c = shape
-    rows = bv.orders(L - 1) @ net_v  # (L * Nv, nu * c)
+    rows = bv.product(L - 1, net_v)  # (L, Nv, nu * c)
     return np.ascontiguousarray(rows.reshape(L, bv.count, nu, c).transpose(0, 2, 3, 1)).reshape(L, nu, -1)
 
 
@@ -94,18 +112,10 @@ def u_stage(rows: np.ndarray, shape: tuple, bu: Basis, pairs) -> dict:
     for l in range(rows.shape[0]):
         ks = [k for k, ll in pairs if ll == l]
         if ks:
-            table = (bu.orders(max(ks)) @ rows[l]).reshape(-1, Nu, c, Nv)
+            table = bu.product(max(ks), rows[l]).reshape(-1, Nu, c, Nv)
             for k in ks:
-                out[k, l] = np.moveaxis(table[k], 1, 0)
+                out[k, l] = table[k].transpose(1, 0, 2)  # (not np.moveaxis: 10 times its cost here)
     return out
-
-
-def grid_homogeneous(net_v: np.ndarray, shape: tuple, bu: Basis, bv: Basis, pairs) -> dict:
-    """Derivatives of the net's coordinates on a tensor grid: {(k, l): (c, Nu, Nv)} (views).
-
-    ``bu``, ``bv`` are the bases at the grid's u and v, of orders up to those in ``pairs``.
-    """
-    return u_stage(v_stage(net_v, shape, bv, max(l for _, l in pairs) + 1), shape, bu, pairs)
 
 
 def scattered_table(net: np.ndarray, degree_u: int, knots_u: np.ndarray, degree_v: int, knots_v: np.ndarray,
