@@ -28,8 +28,9 @@ class SurfaceCurvature:
     @classmethod
     def from_mean_gaussian(cls, mean: np.ndarray, gaussian: np.ndarray) -> "SurfaceCurvature":
         with np.errstate(invalid="ignore"):  # NaN stays NaN (a degenerate point), without a warning
-            root = np.sqrt(np.maximum(mean * mean - gaussian, 0.0))
-            return cls(gaussian=gaussian, mean=mean, k1=mean + root, k2=mean - root)
+            root = np.asarray(mean * mean - gaussian)  # then in place: fewer passes, no more memory
+            np.sqrt(np.maximum(root, 0.0, out=root), out=root)
+            return cls(gaussian=gaussian, mean=mean, k1=mean + root, k2=np.subtract(mean, root, out=root)[()])
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,31 @@ def curvature_from_derivatives(d: np.ndarray, normal: np.ndarray) -> SurfaceCurv
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    """Dot products of coordinate-first arrays (3, ...): one einsum, as fast on strided views as on
+    contiguous ones (three products and two sums take twice as long, and three temporaries)."""
+    return np.einsum("i...,i...->...", a, b)
+
+
+def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """a x b of coordinate-first arrays (3, ...), written into ``out`` (not overlapping a or b) if given."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape)) if out is None else out
+    term = np.empty(out.shape[1:])
+    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+        row = out[i, ...]  # an array even for a single vector (out[i] would be a scalar)
+        np.multiply(a[j], b[k], out=row)
+        row -= np.multiply(a[k], b[j], out=term)
+    return out
+
+
+def normalize(n: np.ndarray) -> np.ndarray:
+    """Normalise coordinate-first vectors (3, ...) in place and return them; zero vectors stay zero."""
+    norm = np.sqrt(_dot(n, n))
+    if norm.size and norm.min() > 0:  # the usual case: no masked division (NaN goes the masked way)
+        return np.divide(n, norm, out=n)
+    positive = norm > 0
+    np.divide(n, norm, out=n, where=positive)
+    np.copyto(n, 0.0, where=~positive)
+    return n
 
 
 def curvature_from_forms(su, sv, suu, suv, svv, normal) -> SurfaceCurvature:
@@ -103,14 +128,28 @@ def curvature_from_forms(su, sv, suu, suv, svv, normal) -> SurfaceCurvature:
     return SurfaceCurvature.from_mean_gaussian(*mean_gaussian_from_forms(su, sv, suu, suv, svv, normal))
 
 
-def mean_gaussian_from_forms(su, sv, suu, suv, svv, normal) -> tuple[np.ndarray, np.ndarray]:
-    """H and K only (the kernel of :func:`curvature_from_forms`, inputs not checked)."""
+def mean_gaussian_from_forms(su, sv, suu, suv, svv, normal, out=None) -> tuple[np.ndarray, np.ndarray]:
+    """H and K only (the kernel of :func:`curvature_from_forms`, inputs not checked), written into
+    ``out`` = (mean, gaussian) if given. One pass per dot product and per arithmetic step, into
+    existing arrays: on a tensor grid's blocks the cost is memory traffic, not arithmetic."""
     E, F, G = _dot(su, su), _dot(su, sv), _dot(sv, sv)
     L, M, N = _dot(suu, normal), _dot(suv, normal), _dot(svv, normal)
-    det = E * G - F * F
+    shape = np.broadcast_shapes(E.shape, F.shape, G.shape, L.shape, M.shape, N.shape)
+    mean, gaussian = (np.empty(shape), np.empty(shape)) if out is None else out
+    det, term = np.empty(shape), np.empty(shape)
     with np.errstate(divide="ignore", invalid="ignore"):
-        gaussian = (L * N - M * M) / det
-        mean = -(E * N - 2.0 * F * M + G * L) / (2.0 * det)
+        np.multiply(E, G, out=det)
+        det -= np.multiply(F, F, out=term)                # E G - F^2
+        np.multiply(L, N, out=gaussian)
+        gaussian -= np.multiply(M, M, out=term)
+        gaussian /= det                                   # (L N - M^2) / det
+        np.multiply(E, N, out=mean)
+        np.multiply(F, M, out=term)
+        term *= 2.0
+        mean -= term
+        mean += np.multiply(G, L, out=term)
+        mean /= det
+        mean *= -0.5                                      # -(E N - 2 F M + G L) / (2 det)
     return mean, gaussian
 
 

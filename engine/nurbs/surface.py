@@ -20,8 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.fundamental_forms import (SurfaceCurvature, SurfaceGeometry, curvature_from_normal_sections,
-                                          mean_gaussian_from_forms)
+from ..geometry.fundamental_forms import (SurfaceCurvature, SurfaceGeometry, cross, curvature_from_normal_sections,
+                                          mean_gaussian_from_forms, normalize)
 from . import evaluation as ev
 from .quadrature import integrate_converged, span_rule
 from .rational import homogeneous, surface_quotient
@@ -44,15 +44,11 @@ def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
                          f"{v.shape}") from None
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross product of coordinate-first arrays (3, ...)."""
-    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-def _unit(n: np.ndarray) -> np.ndarray:
-    """Normalise coordinate-first vectors (3, ...); zero vectors stay zero."""
-    norm = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
-    return np.divide(n, norm, out=np.zeros_like(n), where=norm > 0)
+def _store(out: np.ndarray, components: np.ndarray) -> None:
+    """Coordinate-first (3, ...) values into ``out`` (..., 3): one copy per coordinate, which is
+    2.5 times faster than one copy through the moved axis (an inner loop of length 3)."""
+    for c in range(3):
+        out[..., c] = components[c]
 
 
 class NurbsSurface:
@@ -240,6 +236,7 @@ class NurbsSurface:
             side = self._v_side(v[0], pairs)
             bu = ev.Basis(self.degree_u, self.knots_u, u[:, 0], max(k for k, _ in pairs))
             step = max(1, _GRID_BLOCK // v.shape[1])
+            step -= step % ev.BAND if step > ev.BAND else 0  # whole runs of the basis bands per block
             for i in range(0, u.shape[0], step):
                 rows = slice(i, i + step)
                 D = self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step))
@@ -264,13 +261,13 @@ class NurbsSurface:
             out["mean"], out["gaussian"] = np.empty(shape), np.empty(shape)
         for index, D, ub, vb in self._blocks(u, v, pairs):
             if points:
-                out["points"][index] = np.moveaxis(D[0, 0], 0, -1)
+                _store(out["points"][index], D[0, 0])
             if normals or curvature:
                 n = self._normals(ub, vb, D)
                 if normals:
-                    out["normals"][index] = np.moveaxis(n, 0, -1)
+                    _store(out["normals"][index], n)
                 if curvature:
-                    out["mean"][index], out["gaussian"][index] = self._mean_gaussian(ub, vb, D, n)
+                    self._mean_gaussian(ub, vb, D, n, out["mean"][index], out["gaussian"][index])
         return out
 
     # ------------------------------------------------------------------ derivatives
@@ -329,11 +326,11 @@ class NurbsSurface:
         (:meth:`_edge_normal`): exact where the surface has a tangent plane there, and for an
         interpolant whose apex is a very flat cone still a single answer, not one per direction.
         """
-        n = _cross(D[1, 0], D[0, 1])
+        n = cross(D[1, 0], D[0, 1])
         for edge, mask in self._edge_masks(u, v).items():
             if mask.any():
-                n = np.where(mask, self._edge_normal(edge).reshape((3,) + (1,) * mask.ndim), n)
-        return _unit(n)
+                np.copyto(n, self._edge_normal(edge).reshape((3,) + (1,) * mask.ndim), where=mask)
+        return normalize(n)
 
     def _edge_normal(self, edge: str) -> np.ndarray:
         """The unit normal at the point a collapsed edge maps to (cached: surfaces are immutable)."""
@@ -373,15 +370,16 @@ class NurbsSurface:
         out = self._compute(u, v, curvature=True)
         return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
 
-    def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray) -> tuple:
-        """H and K of one block from its derivatives and normals, edge limits on collapsed edges."""
-        mean, gaussian = mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n)
+    def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray, mean: np.ndarray,
+                       gaussian: np.ndarray) -> None:
+        """H and K of one block into ``mean``, ``gaussian`` from its derivatives and normals, edge
+        limits on collapsed edges."""
+        mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n, out=(mean, gaussian))
         for edge, mask in self._edge_masks(u, v).items():
             if mask.any():
                 limit = self._edge_curvature(edge, np.moveaxis(n, 0, -1)[mask])
                 mean[mask] = limit.mean
                 gaussian[mask] = limit.gaussian
-        return mean, gaussian
 
     def curvature_grid(self, u, v) -> SurfaceCurvature:
         u, v = self._grid_params(u, v)
@@ -446,7 +444,7 @@ class NurbsSurface:
     def area(self) -> float:
         """Surface area: the integral of |Su x Sv|, Gauss-Legendre per span, converged to ~1e-13."""
         def integrand(D):
-            n = _cross(D[1, 0], D[0, 1])
+            n = cross(D[1, 0], D[0, 1])
             return np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
         return self._integrate(integrand)
 
