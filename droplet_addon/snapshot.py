@@ -59,7 +59,7 @@ def restore(obj, snap: dict) -> None:
     bake.restore(obj, snap["bake"])
     mesh = obj.data
     if len(mesh.vertices) * 3 == len(snap["surface"]):
-        mesh.vertices.foreach_set("co", snap["surface"])
+        mesh_io.set_positions(mesh, snap["surface"].reshape(-1, 3))
         for name, (prop, data) in snap["attributes"].items():
             attr = mesh.attributes.get(name)
             if attr is not None and len(attr.data) * (4 if prop == "color" else 1) == len(data):
@@ -68,7 +68,7 @@ def restore(obj, snap: dict) -> None:
     if snap["cage"] is not None:
         cage = bpy.data.objects.get(snap["cage"][0])
         if cage is not None and len(cage.data.vertices) * 3 == len(snap["cage"][1]):
-            cage.data.vertices.foreach_set("co", snap["cage"][1])
+            mesh_io.set_positions(cage.data, snap["cage"][1].reshape(-1, 3))
             cage.data.update()
     settings = obj.droplet
     for name, value in snap["settings"].items():

@@ -2,6 +2,7 @@
 the hemisphere's radius, caps of given angle, the dome, and every mesh vertex on the exported NURBS."""
 from __future__ import annotations
 
+import importlib
 import json
 import math
 
@@ -144,3 +145,40 @@ def test_a_new_resolution_retessellates_at_once(bpy):
     obj.droplet.resolution = 40                                       # past the limit: said, nothing changed
     assert "resolution must lie in [1, 16], got 40" in obj.droplet.message
     np.testing.assert_array_equal(vertices(obj), before)
+
+
+
+def _face_weighted_normals(obj) -> np.ndarray:
+    """Unit vertex normals from the mesh's own faces (area-weighted), from the positions read back."""
+    co = vertices(obj)
+    normals = np.zeros_like(co)
+    for poly in obj.data.polygons:
+        ids = list(poly.vertices)
+        p = co[ids] - co[ids].mean(axis=0)
+        normals[ids] += 0.5 * np.cross(p, np.roll(p, -1, axis=0)).sum(axis=0)
+    return normals / np.linalg.norm(normals, axis=1, keepdims=True)
+
+
+def test_blender_derives_its_normals_from_the_moved_vertices(bpy, addon):
+    """A modal tick's write (display.show, no operator and no undo step around it) puts the positions
+    through the ``position`` attribute; Blender's vertex normals and the evaluated mesh must follow
+    them, not keep the previous ones: after a bump, Blender's normals match those of the new faces to
+    2e-2 wherever they turned by more than 0.1 from the hemisphere's."""
+    display = importlib.import_module(f"{addon.__name__}.droplet_addon.display")
+    store = importlib.import_module(f"{addon.__name__}.droplet_addon.store")
+    engine = importlib.import_module(f"{addon.__name__}.engine.droplet")
+    obj = create(bpy, grid=12)
+    before = vertices(obj)
+    radial = before / np.linalg.norm(before, axis=1, keepdims=True)
+    blender = np.empty(len(obj.data.vertices) * 3, dtype=np.float32)
+    obj.data.vertex_normals.foreach_get("vector", blender)  # Blender caches them, as a redraw does
+    np.testing.assert_allclose(blender.reshape(-1, 3), radial, atol=2e-2)
+    display.show(obj, engine.bump_perturbation(store.load(obj), 0.3, 0.3))
+    obj.data.vertex_normals.foreach_get("vector", blender)
+    blender = blender.reshape(-1, 3)
+    faces = _face_weighted_normals(obj)
+    turned = np.linalg.norm(faces - radial, axis=1) > 0.1
+    assert turned.sum() > 20
+    np.testing.assert_allclose(blender[turned], faces[turned], atol=2e-2)
+    evaluated = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    np.testing.assert_array_equal(vertices(evaluated), vertices(obj))
