@@ -8,7 +8,7 @@ their right-hand normal is Su x Sv: pointing out of the liquid.
 
 ``Tessellator`` caches the stacked basis matrices of its sample grid (the knots are frozen), so
 updating the mesh each step costs one sparse product along v and three along u, then the
-fundamental forms with the coordinates first (contiguous rows): about 1.5 ms for a 64 x 64
+fundamental forms with the coordinates first (contiguous rows): about 1.4 ms for a 64 x 64
 droplet's 16 129 vertices.
 """
 from __future__ import annotations
@@ -24,9 +24,6 @@ from ..geometry.fundamental_forms import SurfaceCurvature, curvature_from_normal
 from ..nurbs.basis import basis_matrices
 from ..nurbs.validation import check_degree
 from .model import Droplet
-
-_PAIRS = ((0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
-
 
 @dataclass
 class SurfaceMesh:
@@ -189,21 +186,20 @@ class Tessellator:
                 D[k, l] = table[k].transpose(1, 0, 2)
         return D
 
-    def _per_vertex(self, field: np.ndarray, apex=None) -> np.ndarray:
+    def _per_vertex(self, values: np.ndarray, apex=None) -> np.ndarray:
         """A field on the sample grid, (3, Nu, Nv) or (Nu, Nv), as one row per mesh vertex, (N, 3) or
         (N,); the polar layout's collapsed first row becomes the single vertex ``apex``. Vectors are
         copied one coordinate at a time (twice as fast as one copy through the moved axis)."""
         first = 1 if self.layout == "polar" else 0
-        Nu, Nv = self.u.size, self.v.size
-        out = np.empty((first + (Nu - first) * Nv,) + field.shape[:-2])
+        out = np.empty((self.vertex_count,) + values.shape[:-2])
         if first:
             out[0] = apex
-        grid = out[first:].reshape((Nu - first, Nv) + field.shape[:-2])
-        if field.ndim == 3:
-            for c in range(field.shape[0]):
-                grid[..., c] = field[c, first:]
+        grid = out[first:].reshape((self.u.size - first, self.v.size) + values.shape[:-2])
+        if values.ndim == 3:
+            for c in range(values.shape[0]):
+                grid[..., c] = values[c, first:]
         else:
-            grid[...] = field[first:]
+            grid[...] = values[first:]
         return out
 
 
