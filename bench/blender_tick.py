@@ -113,7 +113,7 @@ def main(argv: list[str]) -> int:
           "colour write "
           f"({len(ticks)} ticks) | {ms(_quartiles(ticks))} | median <= 10 |")
     print(f"| - engine step alone | {ms(_quartiles(steps))} | |")
-    print(f"| - tessellation: points, normals, curvature (engine Tessellator.update) | "
+    print(f"| - tessellation: points and curvature (engine Tessellator.update; normals only on demand) | "
           f"{ms(_quartiles(tessellations))} | |")
     print(f"| - Blender writes: vertices, curvature attributes, colour map, control grid | "
           f"{ms(_quartiles(writes))} | |")
