@@ -10,6 +10,10 @@ the volume).
 
 Targets: the polar grid's clustered meridian fractions (``grids.polar_angles``) and equal azimuth
 steps; the square grid's equal steps in both directions.
+
+The iso-curves are curves with known control points (a v product of the net for the meridians, a
+v solve of a data row for the rings), sampled with the lofting's cached basis matrices
+(``lofting_bases``): no general surface evaluation, no loop over rows.
 """
 from __future__ import annotations
 
@@ -17,9 +21,9 @@ import numpy as np
 
 from ..grids import polar_angles
 from ..loft.parameters import row_parameters
+from ..nurbs.basis import basis_functions, find_span
+from .lofting_bases import lofting_bases
 from .model import Droplet
-
-_FINE = 16  # samples per data interval for arc lengths
 
 
 def target_fractions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
@@ -31,10 +35,11 @@ def target_fractions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
     return np.linspace(0.0, 1.0, m), np.linspace(0.0, 1.0, n)
 
 
-def _fractions(points: np.ndarray, closed: bool) -> np.ndarray:
-    """Chord-length fractions of the points along axis -2 (rows of shape (..., k, 3))."""
-    pts = np.concatenate([points, points[..., :1, :]], axis=-2) if closed else points
-    steps = np.linalg.norm(np.diff(pts, axis=-2), axis=-1)
+def _fractions(coords: np.ndarray, closed: bool) -> np.ndarray:
+    """Chord-length fractions of points along the last axis, coordinates first: (3, ..., k) -> (..., k)."""
+    pts = np.concatenate([coords, coords[..., :1]], axis=-1) if closed else coords
+    d = np.diff(pts, axis=-1)
+    steps = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
     cum = np.concatenate([np.zeros(steps.shape[:-1] + (1,)), np.cumsum(steps, axis=-1)], axis=-1)
     total = np.where(cum[..., -1:] > 0, cum[..., -1:], 1.0)
     frac = cum / total
@@ -75,25 +80,62 @@ def _twist(droplet: Droplet) -> float:
 def grid_quality(droplet: Droplet) -> float:
     """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
     tu, tv = target_fractions(droplet)
-    pts = droplet.points
-    meridians = np.swapaxes(pts, 0, 1)  # (n, m, 3): along u
+    coords = np.moveaxis(droplet.points, -1, 0)  # (3, m, n)
     polar = droplet.layout == "polar"
-    rows = pts[1:] if polar else pts
-    du = _deviation(_fractions(meridians, False), tu, False)
-    dv = _deviation(_fractions(rows, polar), tv, polar)
+    du = _deviation(_fractions(np.swapaxes(coords, 1, 2), False), tu, False)  # along the meridians
+    dv = _deviation(_fractions(coords[:, 1:] if polar else coords, polar), tv, polar)
     return max(du, dv, _twist(droplet) if polar else 0.0)
 
 
+def _interp_rows(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
+    """np.interp(x[c], xp[c], fp) for every row c at once: x (C, K), xp (C, F) rising from 0 to 1, fp (F,).
+
+    The rows are shifted 2 apart so that one search in one sorted array finds every interval.
+    """
+    rows, count = xp.shape
+    shift = 2.0 * np.arange(rows)[:, None]
+    flat = np.searchsorted((xp + shift).ravel(), (x + shift).ravel(), side="right").reshape(x.shape)
+    j = np.clip(flat - 1 - count * np.arange(rows)[:, None], 0, count - 2)
+    x0, x1 = np.take_along_axis(xp, j, axis=1), np.take_along_axis(xp, j + 1, axis=1)
+    width = x1 - x0
+    slope = np.divide(fp[j + 1] - fp[j], width, out=np.zeros_like(width), where=width > 0)
+    return slope * (x - x0) + fp[j]
+
+
+def _on_curves(degree: int, knots: np.ndarray, fold: int | None, control: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Points (K, C, 3) of C curves sharing one basis, curve c at the parameters t[:, c] (K, C).
+
+    ``control`` (ncp, C, 3) holds curve c's control points in column c; ``fold`` is the number of
+    distinct control points of a periodic basis (its wrapped ones repeat the first).
+    """
+    span = find_span(degree, knots, t)
+    values = basis_functions(degree, knots, t)[..., 0, :]  # (K, C, p + 1)
+    index = span[..., None] - degree + np.arange(degree + 1)
+    if fold is not None:
+        index %= fold
+    local = control[index, np.arange(t.shape[1])[None, :, None]]  # (K, C, p + 1, 3)
+    return np.einsum("kcr,kcrx->kcx", values, local)
+
+
+def _sampled(control: np.ndarray, basis: np.ndarray) -> np.ndarray:
+    """Curves whose control points are the columns of ``control`` (ncp, C, 3), sampled with
+    ``basis`` (F, ncp): coordinates first, (3, C, F), so that the arc lengths run along contiguous rows."""
+    ncp, C, _ = control.shape
+    return (control.reshape(ncp, -1).T @ basis.T).reshape(C, 3, -1).transpose(1, 0, 2)
+
+
 def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool) -> np.ndarray:
-    """New points at target arc-length fractions along every u iso-curve through the data columns."""
-    surface = droplet.surface
-    m, n = droplet.shape
-    u_params, v_params = droplet.params
-    fine = np.linspace(surface.domain_u[0], surface.domain_u[1], _FINE * (m - 1) + 1)
-    curves = np.swapaxes(surface.evaluate_grid(fine, v_params), 0, 1)  # (n, F, 3)
-    frac = _fractions(curves, closed=False)  # (n, F)
-    u_new = np.stack([np.interp(target, frac[j], fine) for j in range(n)], axis=1)  # (m, n)
-    pts = surface.evaluate(u_new, np.broadcast_to(v_params, (m, n)))
+    """New points at target arc-length fractions along every u iso-curve through the data columns.
+
+    The iso-curve of column j has the control points sum_b P[:, b] N_b(v_j) (one v product for all
+    columns); its fine samples come from the lofting's cached basis.
+    """
+    bases = lofting_bases(droplet.lofter)
+    fine, basis = bases.fine_u
+    columns = np.matmul(bases.data[1][0], droplet.control_points)  # (nu, n, 3)
+    frac = _fractions(_sampled(columns, basis), closed=False)  # (n, F)
+    u_new = _interp_rows(np.broadcast_to(target, (frac.shape[0], target.size)), frac, fine)  # (n, m)
+    pts = _on_curves(droplet.degree, droplet.lofter.knots_u, None, columns, u_new.T)  # (m, n, 3)
     if keep_ends:
         pts[0], pts[-1] = droplet.points[0], droplet.points[-1]
     return pts
@@ -103,31 +145,34 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
                           anchor: tuple | None = None) -> np.ndarray:
     """New points at target arc-length fractions along the v iso-curves of the given data rows.
 
+    The iso-curve through data row i is the interpolant of that row alone (the surface's u basis
+    at u_i interpolates its data), so its control points take one v solve and no u work.
     Fractions along a closed row are counted from the point at azimuth ``anchor = (angle, center)``
     around the vertical axis through ``center``, so that all rings start on the meridian of the
     first contact-line point and the grid is not twisted.
     """
-    surface = droplet.surface
-    n = droplet.shape[1]
-    lo, hi = surface.domain_v
-    fine = np.linspace(lo, hi, _FINE * n + 1)
+    lofter = droplet.lofter
+    fine, basis = lofting_bases(lofter).fine_v
     pts = np.array(droplet.points)
-    ui = droplet.params[0][rows]
-    curves = surface.evaluate_grid(ui, fine)  # (r, F, 3)
-    frac = _fractions(curves, closed=False)  # (r, F)
-    v_new = np.empty((len(ui), target.size))
-    for k in range(len(ui)):
-        offset = 0.0
-        if closed:
-            angle, center = anchor
-            turn = (_azimuth(curves[k], center) - angle + np.pi) % (2 * np.pi) - np.pi
-            crossing = np.flatnonzero((turn[:-1] <= 0) & (turn[1:] > 0) & (turn[1:] - turn[:-1] < np.pi))
-            if crossing.size:
-                c = crossing[0]
-                w = -turn[c] / (turn[c + 1] - turn[c])
-                offset = (1 - w) * frac[k, c] + w * frac[k, c + 1]
-        v_new[k] = np.interp((target + offset) % 1.0 if closed else target, frac[k], fine)
-    pts[rows] = surface.evaluate(np.broadcast_to(ui[:, None], v_new.shape), v_new)
+    curves = lofter.collocation_v.solve(np.swapaxes(pts[rows], 0, 1))  # (nv, r, 3)
+    coords = _sampled(curves, basis)  # (3, r, F)
+    frac = _fractions(coords, closed=False)  # (r, F)
+    offset = np.zeros((frac.shape[0], 1))
+    if closed:
+        angle, center = anchor
+        turn = (_azimuth(np.moveaxis(coords, 0, -1), center) - angle + np.pi) % (2 * np.pi) - np.pi
+        before, after = turn[:, :-1], turn[:, 1:]
+        crossing = (before <= 0) & (after > 0) & (after - before < np.pi)  # first one per row
+        found = crossing.any(axis=1)
+        c = crossing.argmax(axis=1)[:, None]
+        t0, t1 = np.take_along_axis(before, c, 1), np.take_along_axis(after, c, 1)
+        w = np.divide(-t0, t1 - t0, out=np.zeros_like(t0), where=found[:, None])
+        at = (1 - w) * np.take_along_axis(frac, c, 1) + w * np.take_along_axis(frac, c + 1, 1)
+        offset = np.where(found[:, None], at, 0.0)
+    wanted = (target + offset) % 1.0 if closed else np.broadcast_to(target, (frac.shape[0], target.size))
+    v_new = _interp_rows(wanted, frac, fine)  # (r, n)
+    fold = droplet.shape[1] if lofter.periodic_v else None
+    pts[rows] = np.swapaxes(_on_curves(droplet.degree, lofter.knots_v, fold, curves, v_new.T), 0, 1)
     return pts
 
 

@@ -1,0 +1,78 @@
+"""Basis matrices of one frozen lofting, computed once and shared by every droplet on it.
+
+A solver keeps its lofter (parameters and knots) for many steps, and a resample keeps it while the
+chord parameters allow. Every evaluation at fixed parameters - the tangents and normals at the
+data points (``dofs``), the fine sampling grids of a resample (``resample``) - is then a product
+with the same basis matrices, so they are built once per lofter here instead of going through the
+general NurbsSurface evaluation (spans, basis functions, collapsed-edge handling) every time.
+
+The cache is keyed by the lofter's identity and holds it weakly: a lofter nobody uses any more
+takes its bases with it.
+"""
+from __future__ import annotations
+
+import weakref
+from functools import cached_property
+
+import numpy as np
+
+from ..loft import Lofter
+from ..nurbs.basis import basis_matrices
+
+FINE_SAMPLES = 16  # samples per data interval along which a resample measures arc lengths
+
+
+class LoftingBases:
+    """Dense basis matrices of one lofter (shape (m, n), degrees, knots and data parameters).
+
+    Every matrix maps the distinct control points of one direction (nu, or nv folded when the
+    direction is periodic) to values at fixed parameters; stacked ones hold the value in [0] and
+    the first derivative in [1].
+    """
+
+    def __init__(self, lofter: Lofter):
+        # no reference to the lofter itself: the cache holds this object as long as the lofter lives
+        self.degrees = (lofter.degree_u, lofter.degree_v)
+        self.knots = (lofter.knots_u, lofter.knots_v)
+        self.sites = lofter.sites
+        self.shape = lofter.shape
+        self.periodic_v = lofter.periodic_v
+        if lofter.periodic_u:
+            raise ValueError("lofting_bases: a periodic u direction is not supported (droplet grids close in v)")
+
+    def _basis(self, axis: int, t: np.ndarray, order: int) -> np.ndarray:
+        fold = self.shape[1] if axis == 1 and self.periodic_v else None
+        return basis_matrices(self.degrees[axis], self.knots[axis], t, order, fold=fold)
+
+    def domain(self, axis: int) -> tuple[float, float]:
+        """The knot domain [U[p], U[n]] of direction ``axis`` (0 = u, 1 = v)."""
+        p, U = self.degrees[axis], self.knots[axis]
+        return float(U[p]), float(U[U.size - p - 1])
+
+    @cached_property
+    def data(self) -> tuple[np.ndarray, np.ndarray]:
+        """(Bu, Bv): values and first derivatives at the data parameters, (2, m, nu) and (2, n, nv)."""
+        return self._basis(0, self.sites[0], 1), self._basis(1, self.sites[1], 1)
+
+    @cached_property
+    def fine_u(self) -> tuple[np.ndarray, np.ndarray]:
+        """(t, B): FINE_SAMPLES (m - 1) + 1 equally spaced u over the domain and the basis (F, nu) there."""
+        t = np.linspace(*self.domain(0), FINE_SAMPLES * (self.shape[0] - 1) + 1)
+        return t, self._basis(0, t, 0)[0]
+
+    @cached_property
+    def fine_v(self) -> tuple[np.ndarray, np.ndarray]:
+        """(t, B): FINE_SAMPLES n + 1 equally spaced v over the domain and the basis (F, nv) there."""
+        t = np.linspace(*self.domain(1), FINE_SAMPLES * self.shape[1] + 1)
+        return t, self._basis(1, t, 0)[0]
+
+
+_CACHE: "weakref.WeakKeyDictionary[Lofter, LoftingBases]" = weakref.WeakKeyDictionary()
+
+
+def lofting_bases(lofter: Lofter) -> LoftingBases:
+    """The (cached) basis matrices of ``lofter``."""
+    bases = _CACHE.get(lofter)
+    if bases is None:
+        bases = _CACHE[lofter] = LoftingBases(lofter)
+    return bases
