@@ -9,13 +9,19 @@ the substrate), nothing for a pinned line. The apex row of a polar grid is one p
 unknown. Tangential redistribution is a separate, explicit operation (``resample``).
 
 P = P_ref + reshape(M w): M is a sparse (3 nc, ndof) matrix, so gradients map back as M^T g.
+Directions come from basis matrices cached per lofting (``lofting_bases``), and the sparsity of M
+is cached per grid structure: a re-base costs a few small dense products.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..geometry.fundamental_forms import tangent_frame, unit
+from .lofting_bases import lofting_bases, tensor
 from .model import Droplet
 
 
@@ -24,23 +30,43 @@ def _outward_in_plane(tangent: np.ndarray) -> np.ndarray:
     return unit(np.stack([tangent[..., 1], -tangent[..., 0], np.zeros(tangent.shape[:-1])], axis=-1))
 
 
+def _apex_normal(droplet: Droplet, net: np.ndarray) -> np.ndarray:
+    """Unit normal at the collapsed apex of a polar grid from its net relative to the apex (nu, nv, 3).
+
+    There Sv vanishes, and the normal along the direction of azimuth v is the limit Su x Suv; the
+    apex gets the mean of those limits over APEX_AZIMUTHS directions, the normal NurbsSurface gives
+    a collapsed edge's point (exact where the apex has a tangent plane).
+    """
+    bases = lofting_bases(droplet.lofter)
+    Bu, _ = bases.data
+    row = np.tensordot(Bu[1, 0], net, axes=1)  # (nv, 3): d/du of the net at u = 0 (the apex row)
+    su, suv = bases.apex_v[0] @ row, bases.apex_v[1] @ row
+    mean = unit(np.cross(su, suv)).mean(axis=0)
+    return mean / np.linalg.norm(mean)
+
+
 def motion_directions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
     """Unit directions (m, n, 3) for every control point and a mask of those that may move.
 
     Directions are taken at the data parameters, next to each control point's Greville abscissa.
+    The tangents are products of the cached basis matrices with the control net relative to its
+    first point (derivatives do not see the shift, and next to a collapsed apex they are then
+    exact multiples of the distance from it, as in NurbsSurface).
     """
-    surface = droplet.surface
-    u, v = droplet.params
-    directions = surface.normal_grid(u, v)
+    Bu, Bv = lofting_bases(droplet.lofter).data
+    P = droplet.control_points
+    net = P - P[0, 0]
+    su, sv = tensor(Bu[1], net, Bv[0]), tensor(Bu[0], net, Bv[1])
+    directions = unit(np.cross(su, sv))
+    polar = droplet.layout == "polar"
+    if polar:
+        directions[0] = _apex_normal(droplet, net)
     movable = ~droplet.contact_mask
     if droplet.physics.pinned:
         return directions, movable
-    if droplet.layout == "polar":
-        line = surface.derivatives(np.full_like(v, u[-1]), v, 1)
-        directions[-1] = _outward_in_plane(line[:, 0, 1])
+    if polar:
+        directions[-1] = _outward_in_plane(sv[-1])
     else:
-        d = surface.derivatives_grid(u, v, 1)
-        su, sv = d[..., 1, 0, :], d[..., 0, 1, :]
         edge = np.zeros_like(directions)
         edge[:, 0] += _outward_in_plane(su[:, 0])      # v = 0, traversed along +u
         edge[-1, :] += _outward_in_plane(sv[-1, :])    # u = 1, along +v
@@ -65,60 +91,100 @@ def flatten_apex_ring(P: np.ndarray) -> np.ndarray:
     return P
 
 
+def folded_order(n: int) -> np.ndarray:
+    """Azimuths 0, n - 1, 1, n - 2, ...: neighbours on a closed ring of n stay within 2 k + 1 places
+    of each other for offsets up to k, so numbering a periodic row this way keeps matrices banded."""
+    return np.stack([np.arange(n), np.arange(n)[::-1]], axis=1).ravel()[:n]
+
+
+@dataclass(frozen=True)
+class _Pattern:
+    """The structure of the unknowns of one kind of grid (shape, layout, pinned or free), shared.
+
+    ``unknowns`` (m, n, 3): the solver unknowns each control point moves with (-1: none); slot 0
+    has weight 1, slots 1 and 2 (the apex ring's tilts) get their weights per re-base. The CSR
+    arrays of M follow: entry e of M is directions.flat[dir_index[e]] * weights.flat[weight_index[e]];
+    ``transpose`` orders M's entries as those of M^T.
+    """
+    unknowns: np.ndarray
+    size: int
+    indptr: np.ndarray
+    indices: np.ndarray
+    dir_index: np.ndarray
+    weight_index: np.ndarray
+    transpose: tuple[np.ndarray, np.ndarray, np.ndarray]  # (entry order, indices, indptr) of M^T
+
+
+@lru_cache(maxsize=32)
+def _pattern(m: int, n: int, polar: bool, pinned: bool) -> _Pattern:
+    """Unknowns, numbered so that the metric is banded: on a polar grid the apex offset and the two
+    tilts of the first ring, then the other rows one by one, each ring in ``folded_order``; on a
+    square grid the movable points row by row."""
+    unknowns = -np.ones((m, n, 3), dtype=int)
+    movable = np.ones((m, n), dtype=bool)
+    if pinned:
+        movable[-1] = False
+        if not polar:
+            movable[0] = movable[:, 0] = movable[:, -1] = False
+    if polar:
+        unknowns[:2, :, 0] = 0
+        unknowns[1, :, 1], unknowns[1, :, 2] = 1, 2
+        rest = movable[2:, folded_order(n)]
+        number = np.full(rest.shape, -1)
+        number[rest] = 3 + np.arange(rest.sum())
+        unknowns[2:, folded_order(n), 0] = number
+    else:
+        unknowns[movable, 0] = np.arange(movable.sum())
+    flat = unknowns.reshape(-1, 3)
+    valid = flat >= 0
+    # M's entries in CSR order: control point c, coordinate x, then c's unknowns k
+    c, x, k = np.nonzero(np.broadcast_to(valid[:, None, :], (m * n, 3, 3)))
+    indices = flat[c, k]
+    indptr = np.concatenate([[0], np.cumsum(np.repeat(valid.sum(axis=1), 3))])
+    size = int(flat.max()) + 1
+    shape = (3 * m * n, size)
+    # 1 + the number of each entry of M, carried into M^T's order
+    MT = sp.csr_matrix((np.arange(1.0, indices.size + 1), indices, indptr), shape=shape).T.tocsr()
+    transpose = (MT.data.astype(int) - 1, MT.indices, MT.indptr)
+    pattern = _Pattern(unknowns, size, indptr, indices, 3 * c + x, 3 * c + k, transpose)
+    for a in (unknowns, indptr, indices, pattern.dir_index, pattern.weight_index) + transpose:
+        a.setflags(write=False)  # shared by every NormalDofs of this structure
+    return pattern
+
+
 class NormalDofs:
     """The unknowns w of the solver and their map to control-point displacements.
 
-    Each control point has one primitive unknown along ``directions`` (``index`` gives which; -1 for
-    a fixed point). On a polar grid the apex row is one primitive unknown, and the first ring moves
-    along the apex normal as a plane through the apex: its n primitive unknowns are the apex offset
-    plus two tilts, so the apex keeps a tangent plane (no cone). ``T`` maps the solver's unknowns to
-    the primitive ones; ``M`` = (primitive motion) T maps them to control-point displacements.
+    Control point (i, j) moves along ``directions[i, j]`` by sum_k weights[i, j, k] w[unknowns[i, j, k]]
+    (``unknowns`` -1 for none). On a polar grid the apex row is one unknown, and the first ring
+    moves along the apex normal as a plane through the apex: its points move by the apex offset
+    plus two tilts weighted by their position in the plane, so the apex keeps a tangent plane (no
+    cone). Every other movable point has one unknown of its own. ``M`` maps w to control-point
+    displacements (3 nc, size), ``MT`` is its transpose.
     """
 
     def __init__(self, droplet: Droplet):
         m, n = droplet.shape
-        directions, movable = motion_directions(droplet)
-        index = -np.ones((m, n), dtype=int)
-        order = np.flatnonzero(movable.ravel())
-        reduce = None
-        if droplet.layout == "polar":
+        polar = droplet.layout == "polar"
+        pattern = _pattern(m, n, polar, droplet.physics.pinned)
+        directions, _ = motion_directions(droplet)
+        weights = np.zeros((m, n, 3))
+        weights[..., 0] = 1.0
+        if polar:
             apex_dir = unit(directions[0].mean(axis=0))
             directions[0] = directions[1] = apex_dir
-            rest = order[order >= 2 * n]
-            index[0] = 0
-            index[1] = 1 + np.arange(n)
-            index.ravel()[rest] = 1 + n + np.arange(rest.size)
-            reduce = self._apex_plane(droplet.control_points, apex_dir, n, rest.size)
-        else:
-            index.ravel()[order] = np.arange(order.size)
-        self.primitive_size = int(index.max()) + 1
-        self.index = index
-        self.directions = directions
-        rows, cols, vals = [], [], []
-        flat_index = index.ravel()
-        live = np.flatnonzero(flat_index >= 0)
-        for c in range(3):
-            rows.append(3 * live + c)
-            cols.append(flat_index[live])
-            vals.append(directions.reshape(-1, 3)[live, c])
-        primitive = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                                  shape=(3 * m * n, self.primitive_size))
-        self.T = sp.identity(self.primitive_size, format="csr") if reduce is None else reduce
-        self.size = self.T.shape[1]
-        self.M = (primitive @ self.T).tocsr()
-        self.MT = self.M.T.tocsr()
+            P = droplet.control_points
+            r = P[1] - P[0, 0]
+            e1, e2 = tangent_frame(apex_dir)
+            weights[1, :, 1], weights[1, :, 2] = r @ e1, r @ e2
+        self.directions, self.weights, self.unknowns = directions, weights, pattern.unknowns
+        self.size = pattern.size
+        data = directions.ravel()[pattern.dir_index] * weights.ravel()[pattern.weight_index]
+        shape = (3 * m * n, self.size)
+        self.M = sp.csr_matrix((data, pattern.indices, pattern.indptr), shape=shape)
+        order, indices, indptr = pattern.transpose
+        self.MT = sp.csr_matrix((data[order], indices, indptr), shape=shape[::-1])
 
-    @staticmethod
-    def _apex_plane(P: np.ndarray, normal: np.ndarray, n: int, others: int) -> sp.csr_matrix:
-        """T for a polar grid: unknowns (apex offset, tilt 1, tilt 2, the others); primitive unknowns
-        (apex, ring 1 x n, the others). Ring point l moves by offset + (e_k . r_l) tilt_k."""
-        e1, e2 = tangent_frame(normal)
-        r = P[1] - P[0, 0]
-        ring = np.arange(1, n + 1)
-        rows = np.concatenate([[0], ring, ring, ring, 1 + n + np.arange(others)])
-        cols = np.concatenate([[0], np.zeros(n, int), np.ones(n, int), np.full(n, 2), 3 + np.arange(others)])
-        vals = np.concatenate([[1.0], np.ones(n), r @ e1, r @ e2, np.ones(others)])
-        return sp.csr_matrix((vals, (rows, cols)), shape=(1 + n + others, 3 + others))
     def displacement(self, w: np.ndarray, shape: tuple) -> np.ndarray:
         """Control-point displacement (m, n, 3) for unknowns w."""
         return (self.M @ w).reshape(shape)

@@ -20,6 +20,7 @@ from ..loft import Lofter
 from ..nurbs.basis import basis_matrices
 
 FINE_SAMPLES = 16  # samples per data interval along which a resample measures arc lengths
+APEX_AZIMUTHS = 16  # directions whose limit normals are averaged at a collapsed apex (as NurbsSurface)
 
 
 class LoftingBases:
@@ -55,6 +56,14 @@ class LoftingBases:
         return self._basis(0, self.sites[0], 1), self._basis(1, self.sites[1], 1)
 
     @cached_property
+    def apex_v(self) -> np.ndarray:
+        """Values and first derivatives (2, APEX_AZIMUTHS, nv) at the azimuths of the apex normal:
+        mid-points of APEX_AZIMUTHS equal steps around the v domain."""
+        lo, hi = self.domain(1)
+        s = np.linspace(lo, hi, APEX_AZIMUTHS, endpoint=False) + 0.5 * (hi - lo) / APEX_AZIMUTHS
+        return self._basis(1, s, 1)
+
+    @cached_property
     def fine_u(self) -> tuple[np.ndarray, np.ndarray]:
         """(t, B): FINE_SAMPLES (m - 1) + 1 equally spaced u over the domain and the basis (F, nu) there."""
         t = np.linspace(*self.domain(0), FINE_SAMPLES * (self.shape[0] - 1) + 1)
@@ -76,3 +85,11 @@ def lofting_bases(lofter: Lofter) -> LoftingBases:
     if bases is None:
         bases = _CACHE[lofter] = LoftingBases(lofter)
     return bases
+
+
+def tensor(Bu: np.ndarray, P: np.ndarray, Bv: np.ndarray) -> np.ndarray:
+    """sum_ab Bu[i, a] P[a, b] Bv[j, b]: the tensor product of control points P (nu, nv, c), shape (I, J, c)."""
+    nu, nv, c = P.shape
+    rows = (Bu @ P.reshape(nu, nv * c)).reshape(-1, nv, c)  # (I, nv, c)
+    cols = Bv @ rows.transpose(1, 0, 2).reshape(nv, -1)  # (J, I c): one BLAS product for every i
+    return cols.reshape(-1, rows.shape[0], c).transpose(1, 0, 2)

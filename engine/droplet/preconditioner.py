@@ -6,17 +6,25 @@ gradient) removes the limit: K = integral over the surface of grad(N_a) . grad(N
 for the motion fields of the unknowns, approximates the Hessian of E - p V up to lower-order
 curvature terms, is sparse, symmetric positive definite, and is factorised once per re-base.
 The quadrature is coarse on purpose: K only needs to be spectrally close to the Hessian.
+
+The unknowns are numbered so that K is banded (``dofs``: row by row, each ring of a polar grid in
+folded order), so K is assembled straight into LAPACK's band storage and factorised by a banded
+Cholesky: on a 64 x 64 grid 4x faster than SuperLU's sparse LU, with faster solves too.
 """
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..nurbs.basis import _ders_basis, _find_span
+from ..nurbs.basis import _ders_basis, _find_span, basis_matrices
 from ..nurbs.quadrature import span_rule
 from .dofs import NormalDofs
+from .lofting_bases import tensor
 from .model import Droplet
+
+_BAND_ENTRIES = 2 ** 24  # larger bands (grids above ~150 x 150) are factorised as sparse matrices
 
 
 def _span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
@@ -32,14 +40,34 @@ def _span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold
     return index, values.reshape(first.size, ng, 2, degree + 1)
 
 
+class SymmetricBand:
+    """A symmetric matrix in LAPACK's upper band storage: ``ab[bw + i - j, j] = K[i, j]`` for
+    ``j - bw <= i <= j``, shape (bw + 1, N)."""
+
+    def __init__(self, ab: np.ndarray):
+        self.ab = ab
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.ab.shape[1], self.ab.shape[1]
+
+    def to_sparse(self) -> sp.csc_matrix:
+        """The full matrix as a sparse one (both triangles)."""
+        bw, n = self.ab.shape[0] - 1, self.ab.shape[1]
+        upper = sp.dia_matrix((self.ab, np.arange(bw, -1, -1)), shape=(n, n))
+        return (upper + sp.triu(upper, 1).T).tocsc()
+
+
 class MetricAssembler:
     """Assembles the metric K (ndof x ndof) of droplets sharing a lofting and a dof structure.
 
     K_ab = integral (g^ij d_i N_a d_j N_b + mu N_a N_b) dA (d_a . d_b) for the unknowns' motion
     fields N_a d_a. Per pair of knot spans the Gauss-Legendre sum separates into u- and v-factors,
-    so each patch's (p+1)^2 x (p+1)^2 block is two small batched products; the scatter of the
-    blocks into the sparse pattern is precomputed once (the knots and the dof map are frozen), so
-    an assembly is the geometry at the nodes, the blocks, and two bincounts.
+    so all patches' (p+1)^2 x (p+1)^2 blocks are two batched products (a v stage, then a u stage
+    whose factors are fixed). Where each block entry goes is precomputed once (the knots and the
+    dof structure are frozen), by arithmetic, not sorting: a control point's partners are its
+    (2p + 1)^2 neighbours, so the blocks are summed into an (nc, (2p + 1)^2) neighbour table, which
+    is weighted by the directions and scattered into the band of the unknowns.
     The mass weight mu = 2 pi / A_lv + |G| (1/length^2) keeps K definite where the Dirichlet part
     vanishes (rigid motions of a free droplet) and matches the scale of the curvature terms.
     """
@@ -51,81 +79,144 @@ class MetricAssembler:
         nu, nv = droplet.shape
         ng = max(2, p) if points_per_span is None else int(points_per_span)
         self.ng, self.k = ng, p + 1
+        fold = nv if lofter.periodic_v else None
         self.xu, self.wu = span_rule(lofter.knots_u, p, ng)
         self.xv, self.wv = span_rule(lofter.knots_v, p, ng)
-        iu, self.Nu = _span_basis(p, lofter.knots_u, self.xu, ng, None)
-        iv, self.Nv = _span_basis(p, lofter.knots_v, self.xv, ng, nv if lofter.periodic_v else None)
+        self.Bu = basis_matrices(p, lofter.knots_u, self.xu, 1)  # (2, Qu, nu): the geometry at the nodes
+        self.Bv = basis_matrices(p, lofter.knots_v, self.xv, 1, fold=fold)  # (2, Qv, nv)
+        iu, Nu = _span_basis(p, lofter.knots_u, self.xu, ng, None)
+        iv, Nv = _span_basis(p, lofter.knots_v, self.xv, ng, fold)
         self.Su, self.Sv = iu.shape[0], iv.shape[0]
-        k = self.k
-        cp = iu[:, None, :, None] * nv + iv[None, :, None, :]  # (Su, Sv, k, k)
-        full = (self.Su, self.Sv, k, k, k, k)
-        rows = np.broadcast_to(cp[:, :, :, :, None, None], full).ravel()
-        cols = np.broadcast_to(cp[:, :, None, None, :, :], full).ravel()
-        ncp = nu * nv
-        # control-level pattern: slot of every block entry among the distinct (row, col) pairs
-        key = rows.astype(np.int64) * ncp + cols
-        pairs, self._slot_cp = np.unique(key, return_inverse=True)
-        self._cp_rows, self._cp_cols = pairs // ncp, pairs % ncp
-        # dof-level pattern: merge rows and columns of the same unknown (the polar apex), drop fixed ones
-        dof = dofs.index.ravel()
-        self._live = (dof[self._cp_rows] >= 0) & (dof[self._cp_cols] >= 0)
-        n = dofs.primitive_size
-        dkey = dof[self._cp_rows[self._live]].astype(np.int64) * n + dof[self._cp_cols[self._live]]
-        dpairs, self._slot_dof = np.unique(dkey, return_inverse=True)
-        self._n = n
-        self._dof_rows, self._dof_cols = dpairs // n, dpairs % n
+        self._stage_factors(Nu, Nv)
+        k, width = self.k, 2 * p + 1
+        # neighbour slot of every block entry, in the u stage's layout (s, a, c, S, b, d):
+        # row control point (iu[s, a], iv[S, b]), partner offset (c - a, d - b)
+        local = np.arange(k)
+        step = local[None, :] - local[:, None] + p  # [a, c] = c - a + p: the partner's offset, shifted
+        row = iu[:, :, None, None, None, None] * nv + iv[None, None, None, :, :, None]
+        offset = step[None, :, :, None, None, None] * width + step[None, None, None, None, :, :]
+        self._slot = (row * width ** 2 + offset).ravel()
+        self._unknowns = dofs.unknowns
+        self._scatter_plan(droplet, dofs, width)
+
+    def _stage_factors(self, Nu: np.ndarray, Nv: np.ndarray) -> None:
+        """The basis products of both stages (fixed per lofting).
+
+        Four terms make a block: [d_u N d_u N] (c_uu [N N]), [N N] (c_vv [d_v N d_v N] + c_mm [N N]),
+        [d_u N N] (c_uv [N d_v N]) and [N d_u N] (c_uv [d_v N N]), u factors outside the brackets'
+        v sums. The v stage maps the four coefficient fields (c_uu, c_vv, c_mm, c_uv) of a v span
+        to the four terms' v sums in one product with ``_V`` (Sv, 4 ng, 4 k^2); the u stage
+        contracts those with the u factors ``_U`` (Su, k^2, 4 ng) of each u span.
+        """
+        ng, k = self.ng, self.k
+        outer = lambda A, a, b: np.einsum("sia,sic->siac", A[:, :, a], A[:, :, b]).reshape(A.shape[0], ng, k * k)
+        U = np.stack([outer(Nu, 1, 1), outer(Nu, 0, 0), outer(Nu, 1, 0), outer(Nu, 0, 1)], axis=1)
+        self._U = np.ascontiguousarray(U.reshape(self.Su, 4 * ng, k * k).transpose(0, 2, 1))
+        V = np.zeros((self.Sv, 4, ng, 4, k * k))  # (S, coefficient, node, term, (b, d))
+        for coefficient, term, a, b in ((0, 0, 0, 0), (1, 1, 1, 1), (2, 1, 0, 0), (3, 2, 0, 1), (3, 3, 1, 0)):
+            V[:, coefficient, :, term] = outer(Nv, a, b)
+        self._V = V.reshape(self.Sv, 4 * ng, 4 * k * k)
+
+    def _scatter_plan(self, droplet: Droplet, dofs: NormalDofs, width: int) -> None:
+        """Which neighbour-table entries reach which entries of K, with which weights.
+
+        An entry (control point, partner) of a moving pair adds to K[alpha, beta] for every unknown
+        alpha of the point and beta of the partner (three for a point of a polar apex ring), times
+        both weights; the weights of the first unknowns are 1, so only the apex ring's entries
+        need them. Kept: the upper triangle as band offsets when the band is small enough, else
+        every entry as (row, column) of a sparse matrix.
+        """
+        nu, nv = droplet.shape
+        d = np.arange(width) - droplet.degree
+        i, j = np.divmod(np.arange(nu * nv), nv)
+        pi, pj = np.broadcast_arrays(i[:, None, None] + d[None, :, None], j[:, None, None] + d[None, None, :])
+        inside = (pi >= 0) & (pi < nu)
+        if self.lofter.periodic_v:
+            pj = pj % nv
+        else:
+            inside &= (pj >= 0) & (pj < nv)
+        self._partner = np.where(inside, pi * nv + pj, 0).reshape(nu * nv, -1)
+        U = dofs.unknowns.reshape(-1, 3)
+        entry = np.flatnonzero(inside.reshape(nu * nv, -1) & (U[:, :1] >= 0) & (U[self._partner, 0] >= 0))
+        rows, cols = entry // width ** 2, self._partner.ravel()[entry]
+        first = (entry, U[rows, 0], U[cols, 0], None, None)
+        several = (U[:, 1:] >= 0).any(axis=1)  # points moving with more than one unknown
+        tilted = np.flatnonzero(several[rows] | several[cols])
+        r, c = rows[tilted], cols[tilted]
+        more = [(entry[tilted][use], U[r[use], kr], U[c[use], kc], 3 * r[use] + kr, 3 * c[use] + kc)
+                for kr in range(3) for kc in range(3) if kr or kc
+                for use in [np.flatnonzero((U[r, kr] >= 0) & (U[c, kc] >= 0))]]
+        n = int(U.max()) + 1
+        alpha, beta = (np.concatenate([first[x]] + [part[x] for part in more]) for x in (1, 2))
+        bw = int(np.abs(alpha - beta).max())
+        self.banded = (bw + 1) * n <= _BAND_ENTRIES
+        keep = lambda part: part[1] <= part[2] if self.banded else slice(None)
+        self._first = first[0][keep(first)]
+        self._more = tuple(np.concatenate([part[x][keep(part)] for part in more]) for x in (0, 3, 4))
+        alpha, beta = (np.concatenate([part[x][keep(part)] for part in [first] + more]) for x in (1, 2))
+        self._target = (bw + alpha - beta) * n + beta if self.banded else (alpha, beta)
+        self._band, self._n = (bw + 1, n), n
 
     def fits(self, droplet: Droplet, dofs: NormalDofs) -> bool:
-        return droplet.lofter is self.lofter and dofs.primitive_size == self._n
+        return droplet.lofter is self.lofter and np.array_equal(dofs.unknowns, self._unknowns)
 
-    def assemble(self, droplet: Droplet, dofs: NormalDofs) -> sp.csc_matrix:
+    def assemble(self, droplet: Droplet, dofs: NormalDofs) -> "SymmetricBand | sp.csc_matrix":
+        """K at the droplet's shape for the directions and weights of ``dofs``: a SymmetricBand, or
+        a sparse matrix when the band would be too large."""
         ng, k, Su, Sv = self.ng, self.k, self.Su, self.Sv
-        d = droplet.surface.derivatives_grid(self.xu, self.xv, 1)
-        su, sv = d[..., 1, 0, :], d[..., 0, 1, :]
+        P = droplet.control_points
+        net = P - P[0, 0]  # derivatives do not see the shift; next to a collapsed apex they stay exact
+        su, sv = tensor(self.Bu[1], net, self.Bv[0]), tensor(self.Bu[0], net, self.Bv[1])
         E = np.einsum("...i,...i", su, su)
         F = np.einsum("...i,...i", su, sv)
         G = np.einsum("...i,...i", sv, sv)
         jac = np.sqrt(np.maximum(E * G - F * F, 1e-300))
         w = np.outer(self.wu, self.wv)
         mu = 2.0 * np.pi / float(np.sum(w * jac)) + abs(droplet.physics.gravity)
-        shape = (Su, ng, Sv, ng)
-        c_uu, c_uv = (w * G / jac).reshape(shape), (-w * F / jac).reshape(shape)
-        c_vv, c_mm = (w * E / jac).reshape(shape), (mu * w * jac).reshape(shape)
-        outer = lambda A, a, b: np.einsum("sia,sic->siac", A[:, :, a], A[:, :, b]).reshape(A.shape[0], ng, k * k)
-
-        def v_stage(*terms):  # sum_j c[s, i, S, j] V[S, j, (b, d)] -> (Su, ng, Sv, k * k)
-            return sum(np.einsum("siSj,Sjx->siSx", c, V) for c, V in terms)
-
-        def u_stage(U, Y):  # sum_i U[s, i, (a, c)] Y[s, i, S, (b, d)] -> (Su, Sv, a, b, c, d)
-            Z = np.matmul(np.swapaxes(U, 1, 2), Y.reshape(Su, ng, -1)).reshape(Su, k, k, Sv, k, k)
-            return Z.transpose(0, 3, 1, 4, 2, 5)
-
-        Nu, Nv = self.Nu, self.Nv
-        V00, V11, V01 = outer(Nv, 0, 0), outer(Nv, 1, 1), outer(Nv, 0, 1)
-        cross = u_stage(outer(Nu, 1, 0), v_stage((c_uv, V01)))  # d_u N_(a,b) d_v N_(c,d)
-        block = (u_stage(outer(Nu, 1, 1), v_stage((c_uu, V00)))
-                 + u_stage(outer(Nu, 0, 0), v_stage((c_vv, V11), (c_mm, V00)))
-                 + cross + cross.transpose(0, 1, 4, 5, 2, 3))
-        Kcp = np.bincount(self._slot_cp, weights=block.ravel(), minlength=self._cp_rows.size)
-        dirs = dofs.directions.reshape(-1, 3)
-        r, c = self._cp_rows[self._live], self._cp_cols[self._live]
-        weighted = Kcp[self._live] * np.einsum("ij,ij->i", dirs[r], dirs[c])
-        Kdof = np.bincount(self._slot_dof, weights=weighted, minlength=self._dof_rows.size)
-        K = sp.csr_matrix((Kdof, (self._dof_rows, self._dof_cols)), shape=(self._n, self._n))
-        return (dofs.T.T @ K @ dofs.T).tocsc()  # primitive unknowns -> the solver's
+        fields = np.stack([w * G / jac, w * E / jac, mu * w * jac, -w * F / jac])  # c_uu, c_vv, c_mm, c_uv
+        C = fields.reshape(4, Su * ng, Sv, ng).transpose(2, 1, 0, 3).reshape(Sv, Su * ng, 4 * ng)
+        Y = np.matmul(C, self._V).reshape(Sv, Su, ng, 4, k * k).transpose(1, 3, 2, 0, 4)  # (s, term, i, S, bd)
+        block = np.matmul(self._U, Y.reshape(Su, 4 * ng, Sv * k * k))  # (s, ac, S bd)
+        table = np.bincount(self._slot, weights=block.ravel(), minlength=self._partner.size)
+        dirs = np.ascontiguousarray(dofs.directions.reshape(-1, 3).T)  # (3, nc)
+        partner = np.take(dirs, self._partner, axis=1)  # (3, nc, (2p + 1)^2); 4x faster than dirs[:, index]
+        pairs = table * (dirs[0, :, None] * partner[0] + dirs[1, :, None] * partner[1]
+                         + dirs[2, :, None] * partner[2]).ravel()
+        source, wr, wc = self._more
+        weights = dofs.weights.ravel()
+        values = np.concatenate([pairs[self._first], pairs[source] * weights[wr] * weights[wc]])
+        if self.banded:
+            bands, n = self._band
+            return SymmetricBand(np.bincount(self._target, values, bands * n).reshape(bands, n))
+        return sp.csc_matrix((values, self._target), shape=(self._n, self._n))
 
 
 def sobolev_metric(droplet: Droplet, dofs: NormalDofs, points_per_span: int | None = None) -> sp.csc_matrix:
-    """The metric K of one droplet (see :class:`MetricAssembler`; keep an assembler to repeat it)."""
-    return MetricAssembler(droplet, dofs, points_per_span).assemble(droplet, dofs)
+    """The metric K of one droplet as a sparse matrix (see :class:`MetricAssembler`; keep an
+    assembler to repeat it)."""
+    K = MetricAssembler(droplet, dofs, points_per_span).assemble(droplet, dofs)
+    return K.to_sparse() if isinstance(K, SymmetricBand) else K
 
 
 class Metric:
-    """Factorised metric: ``solve(g)`` applies K^-1 (one sparse LU, reused until the next re-base)."""
+    """Factorised metric: ``solve(g)`` applies K^-1 (one factorisation, reused until the next re-base).
 
-    def __init__(self, K: sp.csc_matrix):
+    A SymmetricBand gets LAPACK's banded Cholesky (dpbtrf; should rounding make it indefinite,
+    SuperLU takes over); a sparse K SuperLU's LU with a symmetric fill-reducing order.
+    """
+
+    def __init__(self, K: "SymmetricBand | sp.spmatrix"):
         self.K = K
-        self._lu = spla.splu(K, permc_spec="MMD_AT_PLUS_A")  # symmetric ordering: least fill
+        self._band = self._lu = None
+        if isinstance(K, SymmetricBand):
+            try:
+                self._band = la.cholesky_banded(K.ab, lower=False, check_finite=False)
+            except la.LinAlgError:
+                K = K.to_sparse()
+        if self._band is None:
+            self._lu = spla.splu(sp.csc_matrix(K), permc_spec="MMD_AT_PLUS_A")  # symmetric ordering: least fill
 
     def solve(self, g: np.ndarray) -> np.ndarray:
+        if self._band is not None:
+            return la.cho_solve_banded((self._band, False), g, check_finite=False)
         return self._lu.solve(g)
