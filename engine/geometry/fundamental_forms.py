@@ -86,16 +86,17 @@ def curvature_from_derivatives(d: np.ndarray, normal: np.ndarray) -> SurfaceCurv
     return curvature_from_forms(*first, np.moveaxis(normal, -1, 0))
 
 
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _dot(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """Dot products of coordinate-first arrays (3, ...): one einsum, as fast on strided views as on
     contiguous ones (three products and two sums take twice as long, and three temporaries)."""
-    return np.einsum("i...,i...->...", a, b)
+    return np.einsum("i...,i...->...", a, b, out=out)
 
 
-def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """a x b of coordinate-first arrays (3, ...), written into ``out`` (not overlapping a or b) if given."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape)) if out is None else out
-    term = np.empty(out.shape[1:])
+def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None, empty=np.empty) -> np.ndarray:
+    """a x b of coordinate-first arrays (3, ...), written into ``out`` (not overlapping a or b) if
+    given. ``empty`` allocates the temporaries (np.empty, or a workspace's that reuses memory)."""
+    out = empty(np.broadcast_shapes(a.shape, b.shape)) if out is None else out
+    term = empty(out.shape[1:])
     for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
         row = out[i, ...]  # an array even for a single vector (out[i] would be a scalar)
         np.multiply(a[j], b[k], out=row)
@@ -103,9 +104,9 @@ def cross(a: np.ndarray, b: np.ndarray, out: np.ndarray | None = None) -> np.nda
     return out
 
 
-def normalize(n: np.ndarray) -> np.ndarray:
+def normalize(n: np.ndarray, empty=np.empty) -> np.ndarray:
     """Normalise coordinate-first vectors (3, ...) in place and return them; zero vectors stay zero."""
-    norm = np.sqrt(_dot(n, n))
+    norm = np.sqrt(_dot(n, n, out=empty(n.shape[1:])))
     if norm.size and norm.min() > 0:  # the usual case: no masked division (NaN goes the masked way)
         return np.divide(n, norm, out=n)
     positive = norm > 0
@@ -128,15 +129,18 @@ def curvature_from_forms(su, sv, suu, suv, svv, normal) -> SurfaceCurvature:
     return SurfaceCurvature.from_mean_gaussian(*mean_gaussian_from_forms(su, sv, suu, suv, svv, normal))
 
 
-def mean_gaussian_from_forms(su, sv, suu, suv, svv, normal, out=None) -> tuple[np.ndarray, np.ndarray]:
+def mean_gaussian_from_forms(su, sv, suu, suv, svv, normal, out=None,
+                             empty=np.empty) -> tuple[np.ndarray, np.ndarray]:
     """H and K only (the kernel of :func:`curvature_from_forms`, inputs not checked), written into
-    ``out`` = (mean, gaussian) if given. One pass per dot product and per arithmetic step, into
-    existing arrays: on a tensor grid's blocks the cost is memory traffic, not arithmetic."""
-    E, F, G = _dot(su, su), _dot(su, sv), _dot(sv, sv)
-    L, M, N = _dot(suu, normal), _dot(suv, normal), _dot(svv, normal)
-    shape = np.broadcast_shapes(E.shape, F.shape, G.shape, L.shape, M.shape, N.shape)
+    ``out`` = (mean, gaussian) if given; ``empty`` allocates the temporaries. One pass per dot
+    product and per arithmetic step, into existing arrays: on a tensor grid's blocks the cost is
+    memory traffic, not arithmetic."""
+    shape = np.broadcast_shapes(*(a.shape[1:] for a in (su, sv, suu, suv, svv, normal)))
+    E, F, G, L, M, N, det, term = (empty(shape) for _ in range(8))
+    for form, (a, b) in zip((E, F, G, L, M, N), ((su, su), (su, sv), (sv, sv), (suu, normal), (suv, normal),
+                                                  (svv, normal))):
+        _dot(a, b, out=form)
     mean, gaussian = (np.empty(shape), np.empty(shape)) if out is None else out
-    det, term = np.empty(shape), np.empty(shape)
     with np.errstate(divide="ignore", invalid="ignore"):
         np.multiply(E, G, out=det)
         det -= np.multiply(F, F, out=term)                # E G - F^2

@@ -66,11 +66,12 @@ class Basis:
                      for a, b, first in self.runs if a < stop and b > start]
         return part
 
-    def product(self, k: int, rhs: np.ndarray) -> np.ndarray:
-        """The basis rows of orders 0..k times ``rhs`` (n, m): (k + 1, count, m) (a view)."""
+    def product(self, k: int, rhs: np.ndarray, empty=np.empty) -> np.ndarray:
+        """The basis rows of orders 0..k times ``rhs`` (n, m): (k + 1, count, m), a view of memory
+        from ``empty`` (np.empty, or a workspace's: see engine.nurbs.workspace)."""
         dense = self.dense if k == self.order else np.ascontiguousarray(self.dense[:, :k + 1])
         N, K, width = dense.shape
-        out = np.empty((N, K, rhs.shape[1]))
+        out = empty((N, K, rhs.shape[1]))
         for start, stop, first in self.runs:
             np.matmul(dense[start:stop].reshape(-1, width), rhs[first:first + width],
                       out=out[start:stop].reshape(-1, rhs.shape[1]))
@@ -94,25 +95,28 @@ def _bands(values: np.ndarray, first_col: np.ndarray, n: int) -> tuple[np.ndarra
     return dense, [(int(a), min(int(a) + BAND, N), int(first)) for a, first in zip(starts, lo)]
 
 
-def v_stage(net_v: np.ndarray, shape: tuple, bv: Basis, L: int) -> np.ndarray:
+def v_stage(net_v: np.ndarray, shape: tuple, bv: Basis, L: int, empty=np.empty) -> np.ndarray:
     """The net contracted along v for orders 0..L-1: rows[l] = (B_v^(l) P) arranged (nu, c * Nv).
 
-    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c).
+    ``net_v`` is :func:`v_major` of a net of shape ``shape`` = (nu, nv, c); memory from ``empty``.
     """
     nu, _, c = shape
-    rows = bv.product(L - 1, net_v)  # (L, Nv, nu * c)
-    return np.ascontiguousarray(rows.reshape(L, bv.count, nu, c).transpose(0, 2, 3, 1)).reshape(L, nu, -1)
+    product = bv.product(L - 1, net_v, empty).reshape(L, bv.count, nu, c)
+    rows = empty((L, nu, c, bv.count))
+    rows[...] = product.transpose(0, 2, 3, 1)
+    return rows.reshape(L, nu, -1)
 
 
-def u_stage(rows: np.ndarray, shape: tuple, bu: Basis, pairs) -> dict:
-    """{(k, l): (c, Nu, Nv)} views: B_u^(k) rows[l], one product per order l for all k at once."""
+def u_stage(rows: np.ndarray, shape: tuple, bu: Basis, pairs, empty=np.empty) -> dict:
+    """{(k, l): (c, Nu, Nv)} views: B_u^(k) rows[l], one product per order l for all k at once
+    (memory from ``empty``)."""
     c = shape[2]
     Nu, Nv = bu.count, rows.shape[2] // c
     out = {}
     for l in range(rows.shape[0]):
         ks = [k for k, ll in pairs if ll == l]
         if ks:
-            table = bu.product(max(ks), rows[l]).reshape(-1, Nu, c, Nv)
+            table = bu.product(max(ks), rows[l], empty).reshape(-1, Nu, c, Nv)
             for k in ks:
                 out[k, l] = table[k].transpose(1, 0, 2)  # (not np.moveaxis: 10 times its cost here)
     return out

@@ -26,11 +26,12 @@ from . import evaluation as ev
 from .quadrature import integrate_converged, span_rule
 from .rational import homogeneous, surface_quotient
 from .validation import check_degree, check_knots, check_order, check_weights, finite_array
+from .workspace import Workspace, workspace
 
 _EDGES = ("u0", "u1", "v0", "v1")
 _SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
 _BLOCK_POINTS = 2 ** 18  # quadrature nodes evaluated at once
-_GRID_BLOCK = 8192  # points per row block of a tensor-grid geometry evaluation
+_GRID_BLOCK = 16384  # points per row block of a tensor-grid geometry evaluation
 _CENTRE_WINDOW = 0.01  # fraction of the domain next to a collapsed edge evaluated relative to its point
 _FIRST = frozenset({(0, 0), (1, 0), (0, 1)})
 _SECOND = frozenset({(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)})
@@ -158,45 +159,46 @@ class NurbsSurface:
             D[0, 0] = D[0, 0] + self._edge_point(edge)[:, None, None]
         return D
 
-    def _v_side(self, v: np.ndarray, pairs) -> dict:
+    def _v_side(self, v: np.ndarray, pairs, empty=np.empty) -> dict:
         """The v half of a tensor-grid evaluation, shared by all row blocks: for the net and for each
-        collapsed edge's centred net, (columns it covers or None for all, contracted rows)."""
+        collapsed edge's centred net, (columns it covers or None for all, contracted rows). Memory
+        from ``empty`` (np.empty or a workspace's, engine.nurbs.workspace)."""
         L = max(l for _, l in pairs) + 1
         bv = ev.Basis(self.degree_v, self.knots_v, v, L - 1)
         side = {}
         for edge in [None] + sorted(self.collapsed_edges):
             net, net_v = self._net(edge)
             if edge is None or edge[0] == "u":
-                side[edge] = (None, ev.v_stage(net_v, net.shape, bv, L))
+                side[edge] = (None, ev.v_stage(net_v, net.shape, bv, L, empty))
             else:
                 near = self._near(edge, v)
                 if near.any():
-                    side[edge] = (near, ev.v_stage(net_v, net.shape,
-                                                   ev.Basis(self.degree_v, self.knots_v, v[near], L - 1), L))
+                    near_v = ev.Basis(self.degree_v, self.knots_v, v[near], L - 1)
+                    side[edge] = (near, ev.v_stage(net_v, net.shape, near_v, L, empty))
         return side
 
     def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs, side: dict | None = None,
-                         bu: ev.Basis | None = None) -> dict:
+                         bu: ev.Basis | None = None, empty=np.empty) -> dict:
         """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
         evaluated relative to its point. ``side`` is :meth:`_v_side` of (v, pairs) and ``bu`` the
-        basis at u, if already known."""
+        basis at u, if already known; memory from ``empty``."""
         pairs = ev.closure(pairs)
-        side = self._v_side(v, pairs) if side is None else side
+        side = self._v_side(v, pairs, empty) if side is None else side
         ku = max(k for k, _ in pairs)
         shape = self._net(None)[0].shape
         bu = ev.Basis(self.degree_u, self.knots_u, u, ku) if bu is None else bu
-        D = self._finish(None, ev.u_stage(side[None][1], shape, bu, pairs))
+        D = self._finish(None, ev.u_stage(side[None][1], shape, bu, pairs, empty))
         for edge in sorted(self.collapsed_edges):
             if edge[0] == "u":
                 near = self._near(edge, u)
                 if near.any():
                     near_u = ev.Basis(self.degree_u, self.knots_u, u[near], ku)
-                    part = self._finish(edge, ev.u_stage(side[edge][1], shape, near_u, pairs))
+                    part = self._finish(edge, ev.u_stage(side[edge][1], shape, near_u, pairs, empty))
                     for kl, value in part.items():
                         D[kl][:, near] = value
             elif edge in side:
                 near, rows = side[edge]
-                part = self._finish(edge, ev.u_stage(rows, shape, bu, pairs))
+                part = self._finish(edge, ev.u_stage(rows, shape, bu, pairs, empty))
                 for kl, value in part.items():
                     D[kl][:, :, near] = value
         return D
@@ -222,25 +224,28 @@ class NurbsSurface:
     def _grid(self, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
         """Table (Nu, Nv, order + 1, order + 1, 3) on the tensor grid u x v (every k, l <= order)."""
         pairs = [(k, l) for k in range(order + 1) for l in range(order + 1)]
-        return ev.table_from(self._grid_components(u, v, pairs), (u.size, v.size), order)
+        with workspace().scope() as ws:
+            return ev.table_from(self._grid_components(u, v, pairs, empty=ws.empty), (u.size, v.size), order)
 
-    def _blocks(self, u: np.ndarray, v: np.ndarray, pairs):
+    def _blocks(self, u: np.ndarray, v: np.ndarray, pairs, ws: Workspace):
         """Derivatives {(k, l): (3,) + block shape} of parameters from :meth:`_params`, block by block.
 
         Yields (index into the query shape, components, u and v of the block). A tensor grid is cut
-        into blocks of rows of about 8192 points sharing the v half of the work, which keeps every
-        temporary small: fresh multi-megabyte arrays cost more in page faults than the arithmetic.
+        into blocks of rows of about _GRID_BLOCK points sharing the v half of the work, which bounds
+        the temporaries; a block's, taken from the workspace ``ws``, are handed back when the
+        consumer asks for the next block.
         """
         if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
             pairs = ev.closure(pairs)
-            side = self._v_side(v[0], pairs)
+            side = self._v_side(v[0], pairs, ws.empty)
             bu = ev.Basis(self.degree_u, self.knots_u, u[:, 0], max(k for k, _ in pairs))
             step = max(1, _GRID_BLOCK // v.shape[1])
             step -= step % ev.BAND if step > ev.BAND else 0  # whole runs of the basis bands per block
             for i in range(0, u.shape[0], step):
                 rows = slice(i, i + step)
-                D = self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step))
-                yield rows, D, u[rows], v
+                with ws.scope():
+                    yield rows, self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step),
+                                                      ws.empty), u[rows], v
         else:
             ub, vb = _broadcast(u, v)
             table = self._scattered(ub.ravel(), vb.ravel(), max(k + l for k, l in pairs))
@@ -259,15 +264,16 @@ class NurbsSurface:
             out["normals"] = np.empty(shape + (3,))
         if curvature:
             out["mean"], out["gaussian"] = np.empty(shape), np.empty(shape)
-        for index, D, ub, vb in self._blocks(u, v, pairs):
-            if points:
-                _store(out["points"][index], D[0, 0])
-            if normals or curvature:
-                n = self._normals(ub, vb, D)
-                if normals:
-                    _store(out["normals"][index], n)
-                if curvature:
-                    self._mean_gaussian(ub, vb, D, n, out["mean"][index], out["gaussian"][index])
+        with workspace().scope() as ws:
+            for index, D, ub, vb in self._blocks(u, v, pairs, ws):
+                if points:
+                    _store(out["points"][index], D[0, 0])
+                if normals or curvature:
+                    n = self._normals(ub, vb, D, ws.empty)
+                    if normals:
+                        _store(out["normals"][index], n)
+                    if curvature:
+                        self._mean_gaussian(ub, vb, D, n, out["mean"][index], out["gaussian"][index], ws.empty)
         return out
 
     # ------------------------------------------------------------------ derivatives
@@ -316,8 +322,9 @@ class NurbsSurface:
         return {e: np.broadcast_to(at[e], np.broadcast_shapes(u.shape, v.shape))
                 for e in _EDGES if e in self.collapsed_edges}
 
-    def _normals(self, u: np.ndarray, v: np.ndarray, D: dict) -> np.ndarray:
-        """Unit normals (3, ...) from derivatives ``D`` (order >= 1), with limits on collapsed edges.
+    def _normals(self, u: np.ndarray, v: np.ndarray, D: dict, empty=np.empty) -> np.ndarray:
+        """Unit normals (3, ...) from derivatives ``D`` (order >= 1), with limits on collapsed edges
+        (memory from ``empty``).
 
         On an edge u = const that collapses to a point, Sv vanishes identically there and
         Sv ~ (u - u_edge) Suv nearby, so Su x Sv / |Su x Sv| tends to +-(Su x Suv) normalised;
@@ -326,11 +333,11 @@ class NurbsSurface:
         (:meth:`_edge_normal`): exact where the surface has a tangent plane there, and for an
         interpolant whose apex is a very flat cone still a single answer, not one per direction.
         """
-        n = cross(D[1, 0], D[0, 1])
+        n = cross(D[1, 0], D[0, 1], empty=empty)
         for edge, mask in self._edge_masks(u, v).items():
             if mask.any():
                 np.copyto(n, self._edge_normal(edge).reshape((3,) + (1,) * mask.ndim), where=mask)
-        return normalize(n)
+        return normalize(n, empty)
 
     def _edge_normal(self, edge: str) -> np.ndarray:
         """The unit normal at the point a collapsed edge maps to (cached: surfaces are immutable)."""
@@ -371,10 +378,10 @@ class NurbsSurface:
         return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
 
     def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray, mean: np.ndarray,
-                       gaussian: np.ndarray) -> None:
+                       gaussian: np.ndarray, empty=np.empty) -> None:
         """H and K of one block into ``mean``, ``gaussian`` from its derivatives and normals, edge
-        limits on collapsed edges."""
-        mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n, out=(mean, gaussian))
+        limits on collapsed edges (temporaries from ``empty``)."""
+        mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n, out=(mean, gaussian), empty=empty)
         for edge, mask in self._edge_masks(u, v).items():
             if mask.any():
                 limit = self._edge_curvature(edge, np.moveaxis(n, 0, -1)[mask])
