@@ -18,7 +18,7 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..nurbs.basis import _ders_basis, _find_span, basis_matrices
+from ..nurbs.basis import _ders_basis, _find_span
 from ..nurbs.quadrature import span_rule
 from .dofs import NormalDofs
 from .lofting_bases import tensor
@@ -38,6 +38,15 @@ def _span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold
     if fold is not None:
         index = index % fold
     return index, values.reshape(first.size, ng, 2, degree + 1)
+
+
+def _dense(index: np.ndarray, values: np.ndarray, width: int) -> np.ndarray:
+    """The basis matrices (2, S ng, width) of values and first derivatives at all nodes, from the
+    per-span bases of :func:`_span_basis` (functions folded onto one column add up)."""
+    spans, ng, orders, k = values.shape
+    node = np.arange(spans * ng).reshape(spans, ng)
+    flat = (np.arange(orders)[:, None] * (spans * ng) + node[:, :, None, None]) * width + index[:, None, None, :]
+    return np.bincount(flat.ravel(), values.ravel(), orders * spans * ng * width).reshape(orders, spans * ng, width)
 
 
 class SymmetricBand:
@@ -82,20 +91,19 @@ class MetricAssembler:
         fold = nv if lofter.periodic_v else None
         self.xu, self.wu = span_rule(lofter.knots_u, p, ng)
         self.xv, self.wv = span_rule(lofter.knots_v, p, ng)
-        self.Bu = basis_matrices(p, lofter.knots_u, self.xu, 1)  # (2, Qu, nu): the geometry at the nodes
-        self.Bv = basis_matrices(p, lofter.knots_v, self.xv, 1, fold=fold)  # (2, Qv, nv)
         iu, Nu = _span_basis(p, lofter.knots_u, self.xu, ng, None)
         iv, Nv = _span_basis(p, lofter.knots_v, self.xv, ng, fold)
+        self.Bu, self.Bv = _dense(iu, Nu, nu), _dense(iv, Nv, nv)  # the geometry at the nodes
         self.Su, self.Sv = iu.shape[0], iv.shape[0]
         self._stage_factors(Nu, Nv)
         k, width = self.k, 2 * p + 1
-        # neighbour slot of every block entry, in the u stage's layout (s, a, c, S, b, d):
-        # row control point (iu[s, a], iv[S, b]), partner offset (c - a, d - b)
+        # neighbour slot of every block entry, in the u stage's layout ((s, a, c), (S, b, d)): row
+        # control point (iu[s, a], iv[S, b]), partner offset (c - a, d - b); a sum of a u and a v part
         local = np.arange(k)
         step = local[None, :] - local[:, None] + p  # [a, c] = c - a + p: the partner's offset, shifted
-        row = iu[:, :, None, None, None, None] * nv + iv[None, None, None, :, :, None]
-        offset = step[None, :, :, None, None, None] * width + step[None, None, None, None, :, :]
-        self._slot = (row * width ** 2 + offset).ravel()
+        part_u = (iu[:, :, None] * nv) * width ** 2 + step[None] * width  # (s, a, c)
+        part_v = iv[:, :, None] * width ** 2 + step[None]  # (S, b, d)
+        self._slot = np.add.outer(part_u.ravel(), part_v.ravel()).ravel()
         self._unknowns = dofs.unknowns
         self._scatter_plan(droplet, dofs, width)
 
@@ -139,21 +147,21 @@ class MetricAssembler:
         U = dofs.unknowns.reshape(-1, 3)
         entry = np.flatnonzero(inside.reshape(nu * nv, -1) & (U[:, :1] >= 0) & (U[self._partner, 0] >= 0))
         rows, cols = entry // width ** 2, self._partner.ravel()[entry]
-        first = (entry, U[rows, 0], U[cols, 0], None, None)
+        a0, b0 = U[rows, 0], U[cols, 0]  # the first unknowns: weight 1
         several = (U[:, 1:] >= 0).any(axis=1)  # points moving with more than one unknown
-        tilted = np.flatnonzero(several[rows] | several[cols])
-        r, c = rows[tilted], cols[tilted]
-        more = [(entry[tilted][use], U[r[use], kr], U[c[use], kc], 3 * r[use] + kr, 3 * c[use] + kc)
-                for kr in range(3) for kc in range(3) if kr or kc
-                for use in [np.flatnonzero((U[r, kr] >= 0) & (U[c, kc] >= 0))]]
+        t = np.flatnonzero(several[rows] | several[cols])
+        pairs = (U[rows[t], :, None] >= 0) & (U[cols[t], None, :] >= 0)
+        pairs[:, 0, 0] = False
+        which, kr, kc = np.nonzero(pairs)  # every other pair of unknowns of those entries
+        t = t[which]
+        a1, b1 = U[rows[t], kr], U[cols[t], kc]
         n = int(U.max()) + 1
-        alpha, beta = (np.concatenate([first[x]] + [part[x] for part in more]) for x in (1, 2))
-        bw = int(np.abs(alpha - beta).max())
+        bw = int(max(np.abs(a0 - b0).max(), np.abs(a1 - b1).max(initial=0)))
         self.banded = (bw + 1) * n <= _BAND_ENTRIES
-        keep = lambda part: part[1] <= part[2] if self.banded else slice(None)
-        self._first = first[0][keep(first)]
-        self._more = tuple(np.concatenate([part[x][keep(part)] for part in more]) for x in (0, 3, 4))
-        alpha, beta = (np.concatenate([part[x][keep(part)] for part in [first] + more]) for x in (1, 2))
+        keep0, keep1 = (a0 <= b0, a1 <= b1) if self.banded else (slice(None), slice(None))
+        self._first = entry[keep0]
+        self._more = (entry[t][keep1], (3 * rows[t] + kr)[keep1], (3 * cols[t] + kc)[keep1])
+        alpha, beta = np.concatenate([a0[keep0], a1[keep1]]), np.concatenate([b0[keep0], b1[keep1]])
         self._target = (bw + alpha - beta) * n + beta if self.banded else (alpha, beta)
         self._band, self._n = (bw + 1, n), n
 

@@ -17,22 +17,44 @@ v solve of a data row for the rings), sampled with the lofting's cached basis ma
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..grids import polar_angles
 from ..loft.parameters import row_parameters
-from ..nurbs.basis import basis_functions, find_span
+from ..nurbs.basis import _ders_basis, _find_span
 from .lofting_bases import lofting_bases
 from .model import Droplet
 
 
+def _local_step(target: np.ndarray, closed: bool) -> np.ndarray:
+    """The smaller of the target steps on either side of each fraction (a closed ring's last step
+    returns to the first point), the unit of :func:`grid_quality`."""
+    gap = np.diff(np.concatenate([target, [1.0]]) if closed else target)
+    if closed:
+        return np.minimum(gap, np.roll(gap, 1))
+    return np.concatenate([[gap[0]], np.minimum(gap[:-1], gap[1:]), [gap[-1]]])
+
+
+@lru_cache(maxsize=64)
+def _targets(layout: str, m: int, n: int, clustering: float) -> tuple[np.ndarray, ...]:
+    """Target fractions along u and v and their local steps (read-only: shared by every call)."""
+    polar = layout == "polar"
+    if polar:
+        tu, _ = polar_angles(m, n, clustering)
+        tv = np.arange(n) / n
+    else:
+        tu, tv = np.linspace(0.0, 1.0, m), np.linspace(0.0, 1.0, n)
+    out = (tu, tv, _local_step(tu, False), _local_step(tv, polar))
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
 def target_fractions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
-    """Intended arc-length fractions of the rows (along u) and columns (along v)."""
-    m, n = droplet.shape
-    if droplet.layout == "polar":
-        s, _ = polar_angles(m, n, droplet.clustering)
-        return s, np.arange(n) / n
-    return np.linspace(0.0, 1.0, m), np.linspace(0.0, 1.0, n)
+    """Intended arc-length fractions of the rows (along u) and columns (along v); read-only arrays."""
+    return _targets(droplet.layout, *droplet.shape, droplet.clustering)[:2]
 
 
 def _fractions(coords: np.ndarray, closed: bool) -> np.ndarray:
@@ -40,19 +62,16 @@ def _fractions(coords: np.ndarray, closed: bool) -> np.ndarray:
     pts = np.concatenate([coords, coords[..., :1]], axis=-1) if closed else coords
     d = np.diff(pts, axis=-1)
     steps = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
-    cum = np.concatenate([np.zeros(steps.shape[:-1] + (1,)), np.cumsum(steps, axis=-1)], axis=-1)
-    total = np.where(cum[..., -1:] > 0, cum[..., -1:], 1.0)
-    frac = cum / total
-    return frac[..., :-1] if closed else frac
+    cum = np.empty(pts.shape[1:])
+    cum[..., 0] = 0.0
+    np.cumsum(steps, axis=-1, out=cum[..., 1:])
+    total = cum[..., -1:]
+    cum /= np.where(total > 0, total, 1.0)
+    return cum[..., :-1] if closed else cum
 
 
-def _deviation(frac: np.ndarray, target: np.ndarray, closed: bool) -> float:
+def _deviation(frac: np.ndarray, target: np.ndarray, local: np.ndarray) -> float:
     """Largest offset of a fraction from its target, in units of the smaller neighbouring target step."""
-    gap = np.diff(np.concatenate([target, [1.0]]) if closed else target)
-    if closed:
-        local = np.minimum(gap, np.roll(gap, 1))
-    else:
-        local = np.concatenate([[gap[0]], np.minimum(gap[:-1], gap[1:]), [gap[-1]]])
     return float(np.max(np.abs(frac - target) / local))
 
 
@@ -79,11 +98,11 @@ def _twist(droplet: Droplet) -> float:
 
 def grid_quality(droplet: Droplet) -> float:
     """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
-    tu, tv = target_fractions(droplet)
+    tu, tv, local_u, local_v = _targets(droplet.layout, *droplet.shape, droplet.clustering)
     coords = np.moveaxis(droplet.points, -1, 0)  # (3, m, n)
     polar = droplet.layout == "polar"
-    du = _deviation(_fractions(np.swapaxes(coords, 1, 2), False), tu, False)  # along the meridians
-    dv = _deviation(_fractions(coords[:, 1:] if polar else coords, polar), tv, polar)
+    du = _deviation(_fractions(np.swapaxes(coords, 1, 2), False), tu, local_u)  # along the meridians
+    dv = _deviation(_fractions(coords[:, 1:] if polar else coords, polar), tv, local_v)
     return max(du, dv, _twist(droplet) if polar else 0.0)
 
 
@@ -108,8 +127,9 @@ def _on_curves(degree: int, knots: np.ndarray, fold: int | None, control: np.nda
     ``control`` (ncp, C, 3) holds curve c's control points in column c; ``fold`` is the number of
     distinct control points of a periodic basis (its wrapped ones repeat the first).
     """
-    span = find_span(degree, knots, t)
-    values = basis_functions(degree, knots, t)[..., 0, :]  # (K, C, p + 1)
+    span = _find_span(degree, knots, knots.size - degree - 1, t.ravel())
+    values = _ders_basis(degree, knots, span, t.ravel(), 0).reshape(t.shape + (degree + 1,))  # (K, C, p + 1)
+    span = span.reshape(t.shape)
     index = span[..., None] - degree + np.arange(degree + 1)
     if fold is not None:
         index %= fold
