@@ -5,6 +5,8 @@ Everything here is vectorised over the parameter values: the loops run over the 
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -78,28 +80,38 @@ def _ders_basis(p: int, U: np.ndarray, span: np.ndarray, u: np.ndarray, order: i
         if deg - 1 >= p - order:
             kept[deg - 1] = B
         temp = B / (right[:, 1:deg + 1] + left[:, deg:0:-1])
-        nxt = np.zeros((N, deg + 1))
-        nxt[:, :deg] = right[:, 1:deg + 1] * temp
+        nxt = np.empty((N, deg + 1))
+        np.multiply(right[:, 1:deg + 1], temp, out=nxt[:, :deg])
+        nxt[:, deg] = 0.0
         nxt[:, 1:] += left[:, deg:0:-1] * temp
         B = nxt
     ders = np.zeros((N, order + 1, p + 1))
     ders[:, 0] = B
-    r = np.arange(p + 1)[:, None]
     a = np.ones((N, p + 1, 1))  # a_0,0 = 1 for every r
     factor = 1.0
     for k in range(1, min(order, p) + 1):
         pk = p - k
-        m = r - k + np.arange(k + 1)  # index of the degree-pk function met by a_kj, (p + 1, k + 1)
-        valid = (m >= 0) & (m <= pk)
-        mc = np.clip(m, 0, pk)
+        valid, mc = _coefficient_indices(p, k)
         den = right[:, mc + 1] + left[:, pk + 1 - mc]  # knot differences U[i+p+j-k+1] - U[i+j]
-        padded = np.concatenate([np.zeros((N, p + 1, 1)), a, np.zeros((N, p + 1, 1))], axis=2)
-        a = np.zeros((N, p + 1, k + 1))
-        np.divide(padded[:, :, 1:] - padded[:, :, :-1], den, out=a, where=valid & (den != 0))  # 0/0 = 0
+        step = np.zeros((N, p + 1, k + 1))  # a_(k-1),j - a_(k-1),(j-1), zero outside 0..k-1
+        step[:, :, :k] = a
+        step[:, :, 1:] -= a
+        off = ~(valid & (den != 0))
+        np.copyto(den, 1.0, where=off)
+        a = np.divide(step, den, out=step)
+        np.copyto(a, 0.0, where=off)  # 0/0 = 0, and the book's j1 .. j2 limits
         ders[:, k] = np.einsum("nrj,nrj->nr", a, np.where(valid, kept[pk][:, mc], 0.0))
         factor *= pk + 1
         ders[:, k] *= factor
     return ders
+
+
+@lru_cache(maxsize=None)
+def _coefficient_indices(p: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """For A2.3's a_kj at every r (rows) and j (columns): whether the degree p - k function it
+    meets, m = r - k + j, exists (0 <= m <= p - k), and m clipped into that range."""
+    m = np.arange(p + 1)[:, None] - k + np.arange(k + 1)
+    return (m >= 0) & (m <= p - k), np.clip(m, 0, p - k)
 
 
 def _safe_div(num: np.ndarray, den: np.ndarray) -> np.ndarray:

@@ -35,7 +35,7 @@ def v_major(net: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(net.transpose(1, 0, 2)).reshape(nv, nu * c)
 
 
-BAND = 16  # parameters per dense band of a Basis
+BAND = 12  # parameters per dense band of a Basis
 
 
 class Basis:

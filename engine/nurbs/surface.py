@@ -37,12 +37,17 @@ _FIRST = frozenset({(0, 0), (1, 0), (0, 1)})
 _SECOND = frozenset({(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)})
 
 
-def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _broadcast_shape(u: np.ndarray, v: np.ndarray) -> tuple:
     try:
-        return np.broadcast_arrays(u, v)
+        return np.broadcast_shapes(u.shape, v.shape)
     except ValueError:
         raise ValueError(f"u and v must broadcast against each other, got shapes {u.shape} and "
                          f"{v.shape}") from None
+
+
+def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    shape = _broadcast_shape(u, v)
+    return np.broadcast_to(u, shape), np.broadcast_to(v, shape)
 
 
 def _store(out: np.ndarray, components: np.ndarray) -> None:
@@ -50,6 +55,14 @@ def _store(out: np.ndarray, components: np.ndarray) -> None:
     2.5 times faster than one copy through the moved axis (an inner loop of length 3)."""
     for c in range(3):
         out[..., c] = components[c]
+
+
+def _curvature(out: dict) -> SurfaceCurvature:
+    return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
+
+
+def _geometry(out: dict) -> SurfaceGeometry:
+    return SurfaceGeometry(points=out["points"], normals=out["normals"], curvature=_curvature(out))
 
 
 class NurbsSurface:
@@ -251,10 +264,12 @@ class NurbsSurface:
             table = self._scattered(ub.ravel(), vb.ravel(), max(k + l for k, l in pairs))
             yield Ellipsis, ev.components(table, ub.shape), u, v
 
-    def _compute(self, u, v, points: bool = False, normals: bool = False, curvature: bool = False) -> dict:
-        """Points (..., 3), unit normals (..., 3) and/or mean, gaussian (...) at any (u, v) input."""
-        u, v = self._params(u, v)
-        shape = _broadcast(u, v)[0].shape
+    def _compute(self, u, v, points: bool = False, normals: bool = False, curvature: bool = False,
+                 grid: bool = False) -> dict:
+        """Points (..., 3), unit normals (..., 3) and/or mean, gaussian (...) at any (u, v) input, or
+        with ``grid`` on the tensor grid of parameters from :meth:`_grid_params`."""
+        u, v = (u[:, None], v[None, :]) if grid else self._params(u, v)
+        shape = _broadcast_shape(u, v)
         pairs = ({(0, 0)} if points else set()) | (self._pairs(_FIRST) if normals or curvature else set()) \
             | (set(_SECOND) if curvature else set())
         out = {}
@@ -312,15 +327,17 @@ class NurbsSurface:
 
     def evaluate_grid(self, u, v) -> np.ndarray:
         """Points on the tensor grid u x v, shape (len(u), len(v), 3)."""
-        u, v = self._grid_params(u, v)
-        return self.evaluate(u[:, None], v[None, :])
+        return self._compute(*self._grid_params(u, v), points=True, grid=True)["points"]
 
     # ------------------------------------------------------------------ normals and curvature
     def _edge_masks(self, u: np.ndarray, v: np.ndarray) -> dict:
+        """{collapsed edge: where the points (u, v) lie on it}, masks of their broadcast shape."""
+        if not self.collapsed_edges:
+            return {}
         (u0, u1), (v0, v1) = self.domain_u, self.domain_v
-        at = {"u0": u == u0, "u1": u == u1, "v0": v == v0, "v1": v == v1}
-        return {e: np.broadcast_to(at[e], np.broadcast_shapes(u.shape, v.shape))
-                for e in _EDGES if e in self.collapsed_edges}
+        ends = {"u0": (u, u0), "u1": (u, u1), "v0": (v, v0), "v1": (v, v1)}
+        shape = np.broadcast_shapes(u.shape, v.shape)
+        return {e: np.broadcast_to(ends[e][0] == ends[e][1], shape) for e in _EDGES if e in self.collapsed_edges}
 
     def _normals(self, u: np.ndarray, v: np.ndarray, D: dict, empty=np.empty) -> np.ndarray:
         """Unit normals (3, ...) from derivatives ``D`` (order >= 1), with limits on collapsed edges
@@ -364,8 +381,7 @@ class NurbsSurface:
         return self._compute(u, v, normals=True)["normals"]
 
     def normal_grid(self, u, v) -> np.ndarray:
-        u, v = self._grid_params(u, v)
-        return self.normal(u[:, None], v[None, :])
+        return self._compute(*self._grid_params(u, v), normals=True, grid=True)["normals"]
 
     def curvature(self, u, v) -> SurfaceCurvature:
         """Gaussian, mean (H = +1/R on a sphere with outward normal) and principal curvatures.
@@ -374,8 +390,7 @@ class NurbsSurface:
         limit, fitted from the normal curvatures of the iso-curves through the point
         (:func:`~engine.geometry.fundamental_forms.curvature_from_normal_sections`).
         """
-        out = self._compute(u, v, curvature=True)
-        return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
+        return _curvature(self._compute(u, v, curvature=True))
 
     def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray, mean: np.ndarray,
                        gaussian: np.ndarray, empty=np.empty) -> None:
@@ -389,8 +404,7 @@ class NurbsSurface:
                 gaussian[mask] = limit.gaussian
 
     def curvature_grid(self, u, v) -> SurfaceCurvature:
-        u, v = self._grid_params(u, v)
-        return self.curvature(u[:, None], v[None, :])
+        return _curvature(self._compute(*self._grid_params(u, v), curvature=True, grid=True))
 
     def geometry(self, u, v) -> SurfaceGeometry:
         """Points, unit normals and curvatures from ONE evaluation of the derivatives.
@@ -398,14 +412,12 @@ class NurbsSurface:
         The same values as :meth:`evaluate`, :meth:`normal` and :meth:`curvature` (limits on
         collapsed edges included) at the cost of the last one alone; same inputs.
         """
-        out = self._compute(u, v, points=True, normals=True, curvature=True)
-        return SurfaceGeometry(points=out["points"], normals=out["normals"],
-                               curvature=SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"]))
+        return _geometry(self._compute(u, v, points=True, normals=True, curvature=True))
 
     def geometry_grid(self, u, v) -> SurfaceGeometry:
         """:meth:`geometry` on the tensor grid u x v: arrays of shape (len(u), len(v)[, 3])."""
-        u, v = self._grid_params(u, v)
-        return self.geometry(u[:, None], v[None, :])
+        return _geometry(self._compute(*self._grid_params(u, v), points=True, normals=True, curvature=True,
+                                       grid=True))
 
     def _edge_curvature(self, edge: str, normals: np.ndarray) -> SurfaceCurvature:
         """Curvature at the point an edge collapses to, from the iso-curves leaving it."""
