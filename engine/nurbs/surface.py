@@ -20,39 +20,49 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..geometry.fundamental_forms import (SurfaceCurvature, SurfaceGeometry, curvature_from_normal_sections,
-                                          mean_gaussian_from_forms)
+from ..geometry.fundamental_forms import (SurfaceCurvature, SurfaceGeometry, cross, curvature_from_normal_sections,
+                                          mean_gaussian_from_forms, normalize)
 from . import evaluation as ev
 from .quadrature import integrate_converged, span_rule
 from .rational import homogeneous, surface_quotient
 from .validation import check_degree, check_knots, check_order, check_weights, finite_array
+from .workspace import Workspace, workspace
 
 _EDGES = ("u0", "u1", "v0", "v1")
 _SECTION_SAMPLES = 16  # directions sampled for the curvature at a collapsed edge
 _BLOCK_POINTS = 2 ** 18  # quadrature nodes evaluated at once
-_GRID_BLOCK = 8192  # points per row block of a tensor-grid geometry evaluation
+_GRID_BLOCK = 16384  # points per row block of a tensor-grid geometry evaluation
 _CENTRE_WINDOW = 0.01  # fraction of the domain next to a collapsed edge evaluated relative to its point
 _FIRST = frozenset({(0, 0), (1, 0), (0, 1)})
 _SECOND = frozenset({(0, 0), (1, 0), (0, 1), (2, 0), (1, 1), (0, 2)})
 
 
-def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _broadcast_shape(u: np.ndarray, v: np.ndarray) -> tuple:
     try:
-        return np.broadcast_arrays(u, v)
+        return np.broadcast_shapes(u.shape, v.shape)
     except ValueError:
         raise ValueError(f"u and v must broadcast against each other, got shapes {u.shape} and "
                          f"{v.shape}") from None
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross product of coordinate-first arrays (3, ...)."""
-    return np.stack([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+def _broadcast(u: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    shape = _broadcast_shape(u, v)
+    return np.broadcast_to(u, shape), np.broadcast_to(v, shape)
 
 
-def _unit(n: np.ndarray) -> np.ndarray:
-    """Normalise coordinate-first vectors (3, ...); zero vectors stay zero."""
-    norm = np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
-    return np.divide(n, norm, out=np.zeros_like(n), where=norm > 0)
+def _store(out: np.ndarray, components: np.ndarray) -> None:
+    """Coordinate-first (3, ...) values into ``out`` (..., 3): one copy per coordinate, which is
+    2.5 times faster than one copy through the moved axis (an inner loop of length 3)."""
+    for c in range(3):
+        out[..., c] = components[c]
+
+
+def _curvature(out: dict) -> SurfaceCurvature:
+    return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
+
+
+def _geometry(out: dict) -> SurfaceGeometry:
+    return SurfaceGeometry(points=out["points"], normals=out["normals"], curvature=_curvature(out))
 
 
 class NurbsSurface:
@@ -162,45 +172,46 @@ class NurbsSurface:
             D[0, 0] = D[0, 0] + self._edge_point(edge)[:, None, None]
         return D
 
-    def _v_side(self, v: np.ndarray, pairs) -> dict:
+    def _v_side(self, v: np.ndarray, pairs, empty=np.empty) -> dict:
         """The v half of a tensor-grid evaluation, shared by all row blocks: for the net and for each
-        collapsed edge's centred net, (columns it covers or None for all, contracted rows)."""
+        collapsed edge's centred net, (columns it covers or None for all, contracted rows). Memory
+        from ``empty`` (np.empty or a workspace's, engine.nurbs.workspace)."""
         L = max(l for _, l in pairs) + 1
         bv = ev.Basis(self.degree_v, self.knots_v, v, L - 1)
         side = {}
         for edge in [None] + sorted(self.collapsed_edges):
             net, net_v = self._net(edge)
             if edge is None or edge[0] == "u":
-                side[edge] = (None, ev.v_stage(net_v, net.shape, bv, L))
+                side[edge] = (None, ev.v_stage(net_v, net.shape, bv, L, empty))
             else:
                 near = self._near(edge, v)
                 if near.any():
-                    side[edge] = (near, ev.v_stage(net_v, net.shape,
-                                                   ev.Basis(self.degree_v, self.knots_v, v[near], L - 1), L))
+                    near_v = ev.Basis(self.degree_v, self.knots_v, v[near], L - 1)
+                    side[edge] = (near, ev.v_stage(net_v, net.shape, near_v, L, empty))
         return side
 
     def _grid_components(self, u: np.ndarray, v: np.ndarray, pairs, side: dict | None = None,
-                         bu: ev.Basis | None = None) -> dict:
+                         bu: ev.Basis | None = None, empty=np.empty) -> dict:
         """{(k, l): (3, Nu, Nv)} on the tensor grid u x v, rows/columns next to a collapsed edge
         evaluated relative to its point. ``side`` is :meth:`_v_side` of (v, pairs) and ``bu`` the
-        basis at u, if already known."""
+        basis at u, if already known; memory from ``empty``."""
         pairs = ev.closure(pairs)
-        side = self._v_side(v, pairs) if side is None else side
+        side = self._v_side(v, pairs, empty) if side is None else side
         ku = max(k for k, _ in pairs)
         shape = self._net(None)[0].shape
         bu = ev.Basis(self.degree_u, self.knots_u, u, ku) if bu is None else bu
-        D = self._finish(None, ev.u_stage(side[None][1], shape, bu, pairs))
+        D = self._finish(None, ev.u_stage(side[None][1], shape, bu, pairs, empty))
         for edge in sorted(self.collapsed_edges):
             if edge[0] == "u":
                 near = self._near(edge, u)
                 if near.any():
                     near_u = ev.Basis(self.degree_u, self.knots_u, u[near], ku)
-                    part = self._finish(edge, ev.u_stage(side[edge][1], shape, near_u, pairs))
+                    part = self._finish(edge, ev.u_stage(side[edge][1], shape, near_u, pairs, empty))
                     for kl, value in part.items():
                         D[kl][:, near] = value
             elif edge in side:
                 near, rows = side[edge]
-                part = self._finish(edge, ev.u_stage(rows, shape, bu, pairs))
+                part = self._finish(edge, ev.u_stage(rows, shape, bu, pairs, empty))
                 for kl, value in part.items():
                     D[kl][:, :, near] = value
         return D
@@ -226,33 +237,39 @@ class NurbsSurface:
     def _grid(self, u: np.ndarray, v: np.ndarray, order: int) -> np.ndarray:
         """Table (Nu, Nv, order + 1, order + 1, 3) on the tensor grid u x v (every k, l <= order)."""
         pairs = [(k, l) for k in range(order + 1) for l in range(order + 1)]
-        return ev.table_from(self._grid_components(u, v, pairs), (u.size, v.size), order)
+        with workspace().scope() as ws:
+            return ev.table_from(self._grid_components(u, v, pairs, empty=ws.empty), (u.size, v.size), order)
 
-    def _blocks(self, u: np.ndarray, v: np.ndarray, pairs):
+    def _blocks(self, u: np.ndarray, v: np.ndarray, pairs, ws: Workspace):
         """Derivatives {(k, l): (3,) + block shape} of parameters from :meth:`_params`, block by block.
 
         Yields (index into the query shape, components, u and v of the block). A tensor grid is cut
-        into blocks of rows of about 8192 points sharing the v half of the work, which keeps every
-        temporary small: fresh multi-megabyte arrays cost more in page faults than the arithmetic.
+        into blocks of rows of about _GRID_BLOCK points sharing the v half of the work, which bounds
+        the temporaries; a block's, taken from the workspace ``ws``, are handed back when the
+        consumer asks for the next block.
         """
         if u.ndim == 2 and v.ndim == 2 and u.shape[1] == 1 and v.shape[0] == 1:
             pairs = ev.closure(pairs)
-            side = self._v_side(v[0], pairs)
+            side = self._v_side(v[0], pairs, ws.empty)
             bu = ev.Basis(self.degree_u, self.knots_u, u[:, 0], max(k for k, _ in pairs))
             step = max(1, _GRID_BLOCK // v.shape[1])
+            step -= step % ev.BAND if step > ev.BAND else 0  # whole runs of the basis bands per block
             for i in range(0, u.shape[0], step):
                 rows = slice(i, i + step)
-                D = self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step))
-                yield rows, D, u[rows], v
+                with ws.scope():
+                    yield rows, self._grid_components(u[rows, 0], v[0], pairs, side, bu.block(i, i + step),
+                                                      ws.empty), u[rows], v
         else:
             ub, vb = _broadcast(u, v)
             table = self._scattered(ub.ravel(), vb.ravel(), max(k + l for k, l in pairs))
             yield Ellipsis, ev.components(table, ub.shape), u, v
 
-    def _compute(self, u, v, points: bool = False, normals: bool = False, curvature: bool = False) -> dict:
-        """Points (..., 3), unit normals (..., 3) and/or mean, gaussian (...) at any (u, v) input."""
-        u, v = self._params(u, v)
-        shape = _broadcast(u, v)[0].shape
+    def _compute(self, u, v, points: bool = False, normals: bool = False, curvature: bool = False,
+                 grid: bool = False) -> dict:
+        """Points (..., 3), unit normals (..., 3) and/or mean, gaussian (...) at any (u, v) input, or
+        with ``grid`` on the tensor grid of parameters from :meth:`_grid_params`."""
+        u, v = (u[:, None], v[None, :]) if grid else self._params(u, v)
+        shape = _broadcast_shape(u, v)
         pairs = ({(0, 0)} if points else set()) | (self._pairs(_FIRST) if normals or curvature else set()) \
             | (set(_SECOND) if curvature else set())
         out = {}
@@ -262,15 +279,16 @@ class NurbsSurface:
             out["normals"] = np.empty(shape + (3,))
         if curvature:
             out["mean"], out["gaussian"] = np.empty(shape), np.empty(shape)
-        for index, D, ub, vb in self._blocks(u, v, pairs):
-            if points:
-                out["points"][index] = np.moveaxis(D[0, 0], 0, -1)
-            if normals or curvature:
-                n = self._normals(ub, vb, D)
-                if normals:
-                    out["normals"][index] = np.moveaxis(n, 0, -1)
-                if curvature:
-                    out["mean"][index], out["gaussian"][index] = self._mean_gaussian(ub, vb, D, n)
+        with workspace().scope() as ws:
+            for index, D, ub, vb in self._blocks(u, v, pairs, ws):
+                if points:
+                    _store(out["points"][index], D[0, 0])
+                if normals or curvature:
+                    n = self._normals(ub, vb, D, ws.empty)
+                    if normals:
+                        _store(out["normals"][index], n)
+                    if curvature:
+                        self._mean_gaussian(ub, vb, D, n, out["mean"][index], out["gaussian"][index], ws.empty)
         return out
 
     # ------------------------------------------------------------------ derivatives
@@ -309,18 +327,21 @@ class NurbsSurface:
 
     def evaluate_grid(self, u, v) -> np.ndarray:
         """Points on the tensor grid u x v, shape (len(u), len(v), 3)."""
-        u, v = self._grid_params(u, v)
-        return self.evaluate(u[:, None], v[None, :])
+        return self._compute(*self._grid_params(u, v), points=True, grid=True)["points"]
 
     # ------------------------------------------------------------------ normals and curvature
     def _edge_masks(self, u: np.ndarray, v: np.ndarray) -> dict:
+        """{collapsed edge: where the points (u, v) lie on it}, masks of their broadcast shape."""
+        if not self.collapsed_edges:
+            return {}
         (u0, u1), (v0, v1) = self.domain_u, self.domain_v
-        at = {"u0": u == u0, "u1": u == u1, "v0": v == v0, "v1": v == v1}
-        return {e: np.broadcast_to(at[e], np.broadcast_shapes(u.shape, v.shape))
-                for e in _EDGES if e in self.collapsed_edges}
+        ends = {"u0": (u, u0), "u1": (u, u1), "v0": (v, v0), "v1": (v, v1)}
+        shape = np.broadcast_shapes(u.shape, v.shape)
+        return {e: np.broadcast_to(ends[e][0] == ends[e][1], shape) for e in _EDGES if e in self.collapsed_edges}
 
-    def _normals(self, u: np.ndarray, v: np.ndarray, D: dict) -> np.ndarray:
-        """Unit normals (3, ...) from derivatives ``D`` (order >= 1), with limits on collapsed edges.
+    def _normals(self, u: np.ndarray, v: np.ndarray, D: dict, empty=np.empty) -> np.ndarray:
+        """Unit normals (3, ...) from derivatives ``D`` (order >= 1), with limits on collapsed edges
+        (memory from ``empty``).
 
         On an edge u = const that collapses to a point, Sv vanishes identically there and
         Sv ~ (u - u_edge) Suv nearby, so Su x Sv / |Su x Sv| tends to +-(Su x Suv) normalised;
@@ -329,11 +350,11 @@ class NurbsSurface:
         (:meth:`_edge_normal`): exact where the surface has a tangent plane there, and for an
         interpolant whose apex is a very flat cone still a single answer, not one per direction.
         """
-        n = _cross(D[1, 0], D[0, 1])
+        n = cross(D[1, 0], D[0, 1], empty=empty)
         for edge, mask in self._edge_masks(u, v).items():
             if mask.any():
-                n = np.where(mask, self._edge_normal(edge).reshape((3,) + (1,) * mask.ndim), n)
-        return _unit(n)
+                np.copyto(n, self._edge_normal(edge).reshape((3,) + (1,) * mask.ndim), where=mask)
+        return normalize(n, empty)
 
     def _edge_normal(self, edge: str) -> np.ndarray:
         """The unit normal at the point a collapsed edge maps to (cached: surfaces are immutable)."""
@@ -360,8 +381,7 @@ class NurbsSurface:
         return self._compute(u, v, normals=True)["normals"]
 
     def normal_grid(self, u, v) -> np.ndarray:
-        u, v = self._grid_params(u, v)
-        return self.normal(u[:, None], v[None, :])
+        return self._compute(*self._grid_params(u, v), normals=True, grid=True)["normals"]
 
     def curvature(self, u, v) -> SurfaceCurvature:
         """Gaussian, mean (H = +1/R on a sphere with outward normal) and principal curvatures.
@@ -370,22 +390,21 @@ class NurbsSurface:
         limit, fitted from the normal curvatures of the iso-curves through the point
         (:func:`~engine.geometry.fundamental_forms.curvature_from_normal_sections`).
         """
-        out = self._compute(u, v, curvature=True)
-        return SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"])
+        return _curvature(self._compute(u, v, curvature=True))
 
-    def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray) -> tuple:
-        """H and K of one block from its derivatives and normals, edge limits on collapsed edges."""
-        mean, gaussian = mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n)
+    def _mean_gaussian(self, u: np.ndarray, v: np.ndarray, D: dict, n: np.ndarray, mean: np.ndarray,
+                       gaussian: np.ndarray, empty=np.empty) -> None:
+        """H and K of one block into ``mean``, ``gaussian`` from its derivatives and normals, edge
+        limits on collapsed edges (temporaries from ``empty``)."""
+        mean_gaussian_from_forms(D[1, 0], D[0, 1], D[2, 0], D[1, 1], D[0, 2], n, out=(mean, gaussian), empty=empty)
         for edge, mask in self._edge_masks(u, v).items():
             if mask.any():
                 limit = self._edge_curvature(edge, np.moveaxis(n, 0, -1)[mask])
                 mean[mask] = limit.mean
                 gaussian[mask] = limit.gaussian
-        return mean, gaussian
 
     def curvature_grid(self, u, v) -> SurfaceCurvature:
-        u, v = self._grid_params(u, v)
-        return self.curvature(u[:, None], v[None, :])
+        return _curvature(self._compute(*self._grid_params(u, v), curvature=True, grid=True))
 
     def geometry(self, u, v) -> SurfaceGeometry:
         """Points, unit normals and curvatures from ONE evaluation of the derivatives.
@@ -393,14 +412,12 @@ class NurbsSurface:
         The same values as :meth:`evaluate`, :meth:`normal` and :meth:`curvature` (limits on
         collapsed edges included) at the cost of the last one alone; same inputs.
         """
-        out = self._compute(u, v, points=True, normals=True, curvature=True)
-        return SurfaceGeometry(points=out["points"], normals=out["normals"],
-                               curvature=SurfaceCurvature.from_mean_gaussian(out["mean"], out["gaussian"]))
+        return _geometry(self._compute(u, v, points=True, normals=True, curvature=True))
 
     def geometry_grid(self, u, v) -> SurfaceGeometry:
         """:meth:`geometry` on the tensor grid u x v: arrays of shape (len(u), len(v)[, 3])."""
-        u, v = self._grid_params(u, v)
-        return self.geometry(u[:, None], v[None, :])
+        return _geometry(self._compute(*self._grid_params(u, v), points=True, normals=True, curvature=True,
+                                       grid=True))
 
     def _edge_curvature(self, edge: str, normals: np.ndarray) -> SurfaceCurvature:
         """Curvature at the point an edge collapses to, from the iso-curves leaving it."""
@@ -446,7 +463,7 @@ class NurbsSurface:
     def area(self) -> float:
         """Surface area: the integral of |Su x Sv|, Gauss-Legendre per span, converged to ~1e-13."""
         def integrand(D):
-            n = _cross(D[1, 0], D[0, 1])
+            n = cross(D[1, 0], D[0, 1])
             return np.sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2])
         return self._integrate(integrand)
 
