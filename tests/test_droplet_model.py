@@ -173,6 +173,23 @@ def test_resampling_puts_points_back_at_their_target_angles_on_the_surface():
     assert abs(again.surface.volume() / drop.surface.volume() - 1) < 1e-4
 
 
+def test_a_leaning_drop_resamples_to_an_untwisted_grid():
+    """Shear a cap so its apex stands off the base centre by more than the first rings' radii: each
+    ring's azimuths are taken around its own centre, so resampling leaves no twist to trigger the
+    next resampling (around the base centre those rings would look turned by several steps)."""
+    from engine.droplet import grid_quality
+    drop = spherical_cap(32, volume=1.0, contact_angle=60.0)
+    pts = drop.points.copy()
+    pts[..., 1] += 0.3 * pts[..., 2]  # the contact line (z = 0) stays, the apex moves by 0.3 h along y
+    leaning = drop.with_points(pts)
+    again = resample(leaning)
+    assert grid_quality(again) < 0.1 < grid_quality(leaning)
+    apex_ring = again.points[1, :, :2] - again.points[1, :, :2].mean(axis=0)
+    line = again.points[-1, :, :2] - again.points[-1, :, :2].mean(axis=0)
+    turn = np.angle(np.exp(1j * (np.arctan2(apex_ring[:, 1], apex_ring[:, 0]) - np.arctan2(line[:, 1], line[:, 0]))))
+    assert np.abs(turn).max() < 0.05 * (2 * np.pi / 32)  # every meridian starts where the line's does
+
+
 @pytest.mark.parametrize("bad, word", [
     (dict(volume=-1.0), "volume"), (dict(young_angle=0.0), "young_angle"), (dict(gravity=1e9), "gravity"),
     (dict(contact_line="loose"), "contact_line"), (dict(grid=3), "rows"), (dict(degree=40), "degree"),

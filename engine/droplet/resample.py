@@ -84,14 +84,35 @@ def base_center(droplet: Droplet) -> np.ndarray:
     return droplet.points[droplet.contact_mask][:, :2].mean(axis=0)
 
 
+def ring_centers(points: np.ndarray) -> np.ndarray:
+    """(x, y) centre of every ring of a polar grid (m, n, 3) -> (m, 2): the mean of its points.
+
+    Azimuths of a ring are taken around its own centre: a ring near the apex of a drop that leans
+    to one side does not go round the base centre at all.
+    """
+    return points[..., :2].mean(axis=-2)
+
+
+def _curve_centroids(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) centroids, by arc length, of densely sampled closed curves (3, r, F) -> (r, 1) each."""
+    mid = 0.5 * (coords[:2, :, 1:] + coords[:2, :, :-1])
+    d = np.diff(coords, axis=-1)
+    w = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    total = np.maximum(w.sum(axis=-1, keepdims=True), 1e-300)
+    return (mid[0] * w).sum(-1, keepdims=True) / total, (mid[1] * w).sum(-1, keepdims=True) / total
+
+
 def _twist(droplet: Droplet) -> float:
     """How far each ring of a polar grid is turned against the contact line, in azimuth steps.
 
     Arc-length fractions along a ring do not see a ring turned as a whole, yet a turned ring next to
-    the contact line shears the last row of patches and spoils the contact angle.
+    the contact line shears the last row of patches and spoils the contact angle. Each ring's first
+    point is measured around the ring's own centre (``ring_centers``).
     """
     m, n = droplet.shape
-    phi = _azimuth(droplet.points[1:, 0], base_center(droplet))
+    centers = ring_centers(droplet.points[1:])
+    first = droplet.points[1:, 0]
+    phi = np.arctan2(first[:, 1] - centers[:, 1], first[:, 0] - centers[:, 0])
     turn = (phi - phi[-1] + np.pi) % (2 * np.pi) - np.pi
     return float(np.abs(turn).max() * n / (2 * np.pi))
 
@@ -162,14 +183,14 @@ def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool)
 
 
 def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, closed: bool,
-                          anchor: tuple | None = None) -> np.ndarray:
+                          anchor: float | None = None) -> np.ndarray:
     """New points at target arc-length fractions along the v iso-curves of the given data rows.
 
     The iso-curve through data row i is the interpolant of that row alone (the surface's u basis
     at u_i interpolates its data), so its control points take one v solve and no u work.
-    Fractions along a closed row are counted from the point at azimuth ``anchor = (angle, center)``
-    around the vertical axis through ``center``, so that all rings start on the meridian of the
-    first contact-line point and the grid is not twisted.
+    Fractions along a closed row are counted from the point at azimuth ``anchor`` around the
+    vertical axis through the row's own centre (``ring_centers``), the azimuth of the first
+    contact-line point around the base: all rings start on one meridian, the grid is not twisted.
     """
     lofter = droplet.lofter
     fine, basis = lofting_bases(lofter).fine_v
@@ -179,8 +200,9 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     frac = _fractions(coords, closed=False)  # (r, F)
     offset = np.zeros((frac.shape[0], 1))
     if closed:
-        angle, center = anchor
-        turn = (_azimuth(np.moveaxis(coords, 0, -1), center) - angle + np.pi) % (2 * np.pi) - np.pi
+        cx, cy = _curve_centroids(coords)  # (r, 1) each
+        phi = np.arctan2(coords[1] - cy, coords[0] - cx)
+        turn = (phi - anchor + np.pi) % (2 * np.pi) - np.pi
         before, after = turn[:, :-1], turn[:, 1:]
         crossing = (before <= 0) & (after > 0) & (after - before < np.pi)  # first one per row
         found = crossing.any(axis=1)
@@ -217,8 +239,7 @@ def resample(droplet: Droplet) -> Droplet:
     m = droplet.shape[0]
     if polar:
         rows = slice(1, m - 1 if pinned else m)
-        center = base_center(step1)
-        anchor = (float(_azimuth(step1.points[-1, 0], center)), center)
+        anchor = float(_azimuth(step1.points[-1, 0], base_center(step1)))
         pts = _redistribute_along_v(step1, tv, rows, closed=True, anchor=anchor)
     else:
         pts = _redistribute_along_v(step1, tv, slice(1, m - 1), closed=False)

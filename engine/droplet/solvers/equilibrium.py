@@ -35,6 +35,7 @@ _REBASE_FRACTION = 1.0   # re-base once some point moved this fraction of the sp
 _RESAMPLE_QUALITY = 0.25  # resample once a point is this fraction of a spacing off its target
 _FINAL_QUALITY = 0.03    # at convergence points must be this close to their targets, else resample
 _FINAL_RESAMPLES = 4
+_ROUNDING = 4e-15         # relative energy change the line search can still resolve (~20 eps)
 _BELOW_FRACTION = 0.01   # the surface may dip this fraction of the spacing below z = 0 (spline wiggle)
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
@@ -140,13 +141,16 @@ class EquilibriumSolver(Stepper):
     # -------------------------------------------------------------- quasi-Newton
     def _advance(self) -> float:
         residual, status = self._iterate()
-        if status == "converged":
+        if status in ("converged", "rounding"):
             if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
                 self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
                 if not self._try_resample():
                     self._final_resamples = _FINAL_RESAMPLES  # this grid beats its redistribution: keep it
-            else:
+            elif status == "converged":
                 self._finish(True, f"converged: residual {residual:.1e} < tol {self.tol:.0e}")
+            else:
+                self._finish(True, f"converged to rounding: residual {residual:.1e} (tol {self.tol:.0e}) predicts "
+                                   "an energy decrease below what double precision resolves")
         elif status == "below":
             self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
                                 "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
@@ -163,7 +167,8 @@ class EquilibriumSolver(Stepper):
     def _iterate(self) -> tuple[float, str]:
         """One constrained quasi-Newton iteration: (residual, status).
 
-        status: "converged" (nothing done), "stepped", "retry" (the memory or metric was reset),
+        status: "converged" (nothing done), "rounding" (converged as far as the energy's rounding
+        lets the line search see: a smaller ``tol`` cannot be met in double precision), "stepped", "retry" (the memory or metric was reset),
         "below" (every step would sink the liquid into the substrate) or "stuck".
         """
         g = self.dofs.pull_back(self.eval.grad_energy)
@@ -176,6 +181,8 @@ class EquilibriumSolver(Stepper):
         residual = float(np.sqrt(max(-slope, 0.0) / max(abs(energy), 1e-300)))
         if residual < self.tol:
             return residual, "converged"
+        if 0.5 * residual * residual < _ROUNDING:  # a Newton step would gain less than E can resolve
+            return residual, "rounding"
         if slope >= 0:  # the memory gave an ascent direction: drop it, take the plain metric step
             self.lbfgs.clear()
             return residual, "retry"
@@ -230,7 +237,7 @@ class EquilibriumSolver(Stepper):
             if self.eval.energy <= before:
                 return True
             _, status = self._iterate()
-            if status in ("converged", "below", "stuck"):
+            if status in ("converged", "rounding", "below", "stuck"):
                 break
         if self.eval.energy <= before:
             return True
