@@ -20,7 +20,7 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sp
 
-from ..geometry.fundamental_forms import tangent_frame, unit
+from ..geometry.fundamental_forms import cross, normalize, tangent_frame, unit
 from .lofting_bases import lofting_bases, tensor
 from .model import Droplet
 
@@ -40,8 +40,8 @@ def _apex_normal(droplet: Droplet, net: np.ndarray) -> np.ndarray:
     bases = lofting_bases(droplet.lofter)
     Bu, _ = bases.data
     row = np.tensordot(Bu[1, 0], net, axes=1)  # (nv, 3): d/du of the net at u = 0 (the apex row)
-    su, suv = bases.apex_v[0] @ row, bases.apex_v[1] @ row
-    mean = unit(np.cross(su, suv)).mean(axis=0)
+    su, suv = (bases.apex_v @ row).transpose(0, 2, 1)  # (3, APEX_AZIMUTHS) each
+    mean = normalize(cross(su, suv)).mean(axis=1)
     return mean / np.linalg.norm(mean)
 
 
@@ -56,8 +56,9 @@ def motion_directions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
     Bu, Bv = lofting_bases(droplet.lofter).data
     P = droplet.control_points
     net = P - P[0, 0]
-    su, sv = tensor(Bu[1], net, Bv[0]), tensor(Bu[0], net, Bv[1])
-    directions = unit(np.cross(su, sv))
+    su, sv = tensor(Bu[1], net, Bv[0]), tensor(Bu[0], net, Bv[1])  # (3, m, n)
+    directions = np.moveaxis(normalize(cross(su, sv)), 0, -1).copy()
+    su, sv = np.moveaxis(su, 0, -1), np.moveaxis(sv, 0, -1)
     polar = droplet.layout == "polar"
     if polar:
         directions[0] = _apex_normal(droplet, net)

@@ -88,8 +88,11 @@ def lofting_bases(lofter: Lofter) -> LoftingBases:
 
 
 def tensor(Bu: np.ndarray, P: np.ndarray, Bv: np.ndarray) -> np.ndarray:
-    """sum_ab Bu[i, a] P[a, b] Bv[j, b]: the tensor product of control points P (nu, nv, c), shape (I, J, c)."""
+    """sum_ab Bu[i, a] P[a, b] Bv[j, b] for control points P (nu, nv, 3), coordinates first: (3, I, J).
+
+    Two BLAS products; the coordinate-first layout is what the cross and dot products downstream
+    want (``geometry.fundamental_forms.cross``: contiguous rows per coordinate).
+    """
     nu, nv, c = P.shape
     rows = (Bu @ P.reshape(nu, nv * c)).reshape(-1, nv, c)  # (I, nv, c)
-    cols = Bv @ rows.transpose(1, 0, 2).reshape(nv, -1)  # (J, I c): one BLAS product for every i
-    return cols.reshape(-1, rows.shape[0], c).transpose(1, 0, 2)
+    return (rows.transpose(2, 0, 1).reshape(-1, nv) @ Bv.T).reshape(c, rows.shape[0], -1)

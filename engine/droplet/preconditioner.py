@@ -174,10 +174,8 @@ class MetricAssembler:
         ng, k, Su, Sv = self.ng, self.k, self.Su, self.Sv
         P = droplet.control_points
         net = P - P[0, 0]  # derivatives do not see the shift; next to a collapsed apex they stay exact
-        su, sv = tensor(self.Bu[1], net, self.Bv[0]), tensor(self.Bu[0], net, self.Bv[1])
-        E = np.einsum("...i,...i", su, su)
-        F = np.einsum("...i,...i", su, sv)
-        G = np.einsum("...i,...i", sv, sv)
+        su, sv = tensor(self.Bu[1], net, self.Bv[0]), tensor(self.Bu[0], net, self.Bv[1])  # (3, Qu, Qv)
+        E, F, G = (np.einsum("i...,i...->...", a, b) for a, b in ((su, su), (su, sv), (sv, sv)))
         jac = np.sqrt(np.maximum(E * G - F * F, 1e-300))
         w = np.outer(self.wu, self.wv)
         mu = 2.0 * np.pi / float(np.sum(w * jac)) + abs(droplet.physics.gravity)
