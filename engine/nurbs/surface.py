@@ -1,11 +1,11 @@
 """NURBS surfaces: evaluation, derivatives, normals, curvature, area and volume.
 
 Two evaluation paths (engine.nurbs.evaluation) share one result layout:
-- tensor grids (u of shape (Nu, 1) against v of shape (1, Nv), or ``*_grid`` methods): stacked
-  CSR basis matrices and sparse-times-dense products, B_u^(k) (P B_v^(l)T), the way splipy and
-  scipy evaluate tensor products; normals and curvature go through the grid in blocks of rows
-  (bounded temporaries), and :meth:`NurbsSurface.geometry` gives points, normals and curvature
-  from one evaluation;
+- tensor grids (u of shape (Nu, 1) against v of shape (1, Nv), or ``*_grid`` methods):
+  B_u^(k) (P B_v^(l)T) with the bases as dense bands (small BLAS products, evaluation.Basis);
+  normals and curvature go through the grid in blocks of rows whose temporaries come from a
+  per-thread pool kept between calls (engine.nurbs.workspace), and :meth:`NurbsSurface.geometry`
+  gives points, normals and curvature from one evaluation;
 - scattered points: gather the (p+1) x (q+1) local control points of each point and contract.
 Neither loops over points in Python.
 
