@@ -61,7 +61,7 @@ def _fractions(coords: np.ndarray, closed: bool) -> np.ndarray:
     """Chord-length fractions of points along the last axis, coordinates first: (3, ..., k) -> (..., k)."""
     pts = np.concatenate([coords, coords[..., :1]], axis=-1) if closed else coords
     d = np.diff(pts, axis=-1)
-    steps = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+    steps = np.sqrt(np.einsum("i...,i...->...", d, d))  # one pass, not three products and two sums
     cum = np.empty(pts.shape[1:])
     cum[..., 0] = 0.0
     np.cumsum(steps, axis=-1, out=cum[..., 1:])
