@@ -81,7 +81,8 @@ def _azimuth(points: np.ndarray, center: np.ndarray) -> np.ndarray:
 
 def base_center(droplet: Droplet) -> np.ndarray:
     """Mean (x, y) of the contact-line points: the axis the polar grid's rows turn around."""
-    return droplet.points[droplet.contact_mask][:, :2].mean(axis=0)
+    line = droplet.points[-1] if droplet.layout == "polar" else droplet.points[droplet.contact_mask]
+    return line[:, :2].mean(axis=0)
 
 
 def _twist(droplet: Droplet) -> float:
@@ -99,7 +100,7 @@ def _twist(droplet: Droplet) -> float:
 def grid_quality(droplet: Droplet) -> float:
     """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
     tu, tv, local_u, local_v = _targets(droplet.layout, *droplet.shape, droplet.clustering)
-    coords = np.moveaxis(droplet.points, -1, 0)  # (3, m, n)
+    coords = droplet.points.transpose(2, 0, 1)  # (3, m, n)
     polar = droplet.layout == "polar"
     du = _deviation(_fractions(np.swapaxes(coords, 1, 2), False), tu, local_u)  # along the meridians
     dv = _deviation(_fractions(coords[:, 1:] if polar else coords, polar), tv, local_v)
