@@ -8,8 +8,9 @@ curvature terms, is sparse, symmetric positive definite, and is factorised once 
 The quadrature is coarse on purpose: K only needs to be spectrally close to the Hessian.
 
 The unknowns are numbered so that K is banded (``dofs``: row by row, each ring of a polar grid in
-folded order), so K is assembled straight into LAPACK's band storage and factorised by a banded
-Cholesky: on a 64 x 64 grid 4x faster than SuperLU's sparse LU, with faster solves too.
+folded order; half-bandwidth about 3 n at degree 3), so K is assembled straight into LAPACK's band
+storage and factorised by a banded Cholesky: 48 -> 7.7 ms on a 64 x 64 grid, 293 -> 98 ms on
+128 x 128 against SuperLU's sparse LU (minimum-degree order), with solves as fast or faster.
 """
 from __future__ import annotations
 
