@@ -224,6 +224,14 @@ class EnergyModel:
         f = physics.cos_young(X, Y)
         return float(np.sum((wt * t)[:, None] * f * (w * jac)[None, :]))
 
+    def volume_gradient(self, P: np.ndarray) -> np.ndarray:
+        """dV/dP (nu, nv, 3) alone: the volume rule's products, no area (what a re-base needs)."""
+        grid = self.volume_grid
+        X = grid.values(P)
+        A = np.empty_like(X)
+        _blockwise(_volume_block, grid, X, A, np.zeros(4))
+        return grid.pull_back(A)
+
     # ------------------------------------------------------------------ volume along a direction
     def volume_along(self, D: np.ndarray) -> VolumeCubic:
         """The volume along control-point direction D (nu, nv, 3): V(X + t D) for any X."""

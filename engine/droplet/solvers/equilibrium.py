@@ -69,6 +69,7 @@ class EquilibriumSolver(Stepper):
         self.metric: Metric | None = None
         self._assembler: MetricAssembler | None = None
         self.model: EnergyModel | None = None
+        self._evaluated: np.ndarray | None = None
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
@@ -107,8 +108,12 @@ class EquilibriumSolver(Stepper):
         self.w = np.zeros(self.dofs.size)
         self.lbfgs = MetricLBFGS(self.memory)
         self.spacing = _grid_spacing(self.state.points)
-        self.eval = self.model.evaluate(self.P, self.state.physics)
-        a = self.dofs.pull_back(self.eval.grad_volume)
+        current = getattr(self, "eval", None)
+        if current is not None and self._evaluated is self.P and current.grad_volume is not None:
+            grad_volume = current.grad_volume  # same points: the evaluation still holds
+        else:  # new points (adopted): the volume restoration that follows evaluates them anyway
+            grad_volume = self.model.volume_gradient(self.P)
+        a = self.dofs.pull_back(grad_volume)
         self.h = self.metric.solve(a)  # volume-restoring motion: the metric gradient of V
         self.D = self.dofs.displacement(self.h, self.P.shape)
         self.volume_D = self.model.volume_along(self.D)
@@ -125,6 +130,7 @@ class EquilibriumSolver(Stepper):
         """Adopt control points P with their unknowns and evaluation."""
         self.P, self.w = P, w
         self.eval = ev if ev is not None else self.model.evaluate(P, self.state.physics)
+        self._evaluated = P  # the points self.eval belongs to
         self._set_points(P)
 
     def _set_points(self, P: np.ndarray) -> None:
