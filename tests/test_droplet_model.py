@@ -84,10 +84,10 @@ def test_tessellation_lies_on_the_surface_and_shows_its_curvature():
                                   bump_perturbation(quartic_dome(12), 0.05, 0.3),
                                   spherical_cap(10, degree=5)], ids=["polar", "square", "polar-degree-5"])
 def test_tessellator_agrees_with_the_surface_evaluation(drop):
-    """The Tessellator's own products and fundamental forms against NurbsSurface.geometry_grid at the
-    same parameters: to rounding at every vertex but the apex (measured: 1e-15 points, 2e-14 normals,
-    1.5e-12 of the largest |H| and |K|); the apex, where the two estimate the limit from different
-    sets of directions, to 1e-8 (normal) and 1e-5 (curvature)."""
+    """The Tessellator (cached bases, the net relative to the apex, one apex vertex) against
+    NurbsSurface.geometry_grid at the same parameters: to rounding at every vertex but the apex
+    (measured: 6e-16 points, 1.1e-14 normals, 1.2e-12 of the largest |H| and |K|); the apex, where the
+    two estimate the limit from different sets of directions, to 1e-8 (normal) and 1e-5 (curvature)."""
     tess = Tessellator(drop, 2)
     mesh = tess.update(drop)
     g = drop.surface.geometry_grid(tess.u, tess.v)
@@ -110,7 +110,7 @@ def test_tessellation_next_to_the_apex_is_as_accurate_as_elsewhere():
     """On the exact unit hemisphere lofted at 64 x 64 the first ring of vertices, a 126th of the
     meridian from the apex, has H and K as close to the surface's own (apex-relative) evaluation as
     the rest: the net is evaluated relative to the apex, so Sv there is no small difference of large
-    control points (measured 2e-15; 2.5e-10 before)."""
+    control points (measured: equal to the last bit; 1.4e-10 off when evaluated as is)."""
     drop = spherical_cap(64)
     tess = Tessellator(drop, 2)
     mesh = tess.update(drop)

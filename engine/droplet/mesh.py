@@ -6,10 +6,10 @@ vertices and edges that the user may move. Both layouts keep the collapsed apex 
 as one vertex (a fan of triangles) so that no degenerate faces appear. Faces are ordered so that
 their right-hand normal is Su x Sv: pointing out of the liquid.
 
-``Tessellator`` caches the stacked basis matrices of its sample grid (the knots are frozen), so
-updating the mesh each step costs one sparse product along v and three along u, then the
-fundamental forms with the coordinates first (contiguous rows): about 1.4 ms for a 64 x 64
-droplet's 16 129 vertices.
+``Tessellator`` keeps the bases of its sample grid (the knots are frozen), so updating the mesh
+each step costs the engine's tensor-grid stages (``engine.nurbs.evaluation``: one product along v
+on the coarse net, one along u per v order) and the fundamental forms with the coordinates first:
+about 1.4 ms for a 64 x 64 droplet's 16 129 vertices.
 """
 from __future__ import annotations
 
@@ -18,12 +18,15 @@ from functools import cached_property
 from typing import Callable
 
 import numpy as np
-import scipy.sparse as sp
 
-from ..geometry.fundamental_forms import SurfaceCurvature, curvature_from_normal_sections, unit
-from ..nurbs.basis import basis_matrices
+from ..geometry.fundamental_forms import (SurfaceCurvature, cross, curvature_from_normal_sections,
+                                          mean_gaussian_from_forms, normalize, unit)
+from ..nurbs import evaluation as ev
 from ..nurbs.validation import check_degree
 from .model import Droplet
+
+_PAIRS = ((0, 0), (1, 0), (2, 0), (0, 1), (1, 1), (0, 2))
+
 
 @dataclass
 class SurfaceMesh:
@@ -60,45 +63,6 @@ def _grid_faces(rows: int, cols: int, closed: bool, offset: int = 0) -> np.ndarr
     return np.stack([idx(i, j), idx(i + 1, j), idx(i + 1, j1), idx(i, j1)], axis=-1).reshape(-1, 4)
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for coordinate-first arrays (3, ...), per coordinate on contiguous rows, into one array."""
-    out = np.empty(a.shape)
-    for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-        np.multiply(a[j], b[k], out=out[i])
-        out[i] -= a[k] * b[j]
-    return out
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Dot products of coordinate-first arrays (3, ...): one einsum, no temporaries."""
-    return np.einsum("c...,c...->...", a, b)
-
-
-def _normal_and_curvature(su, sv, suu, suv, svv) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Raw normals n = Su x Sv (3, ...), their lengths |n|, mean and Gaussian curvature (...) from
-    coordinate-first derivatives.
-
-    The fundamental forms of ``engine.geometry`` (same sign convention), but with the second ones
-    taken against n itself: |n|^2 = E G - F^2, so L = Suu.n / |n| and H = -(E N - 2 F M + G L) /
-    (2 |n|^3), K = (L N - M^2) / |n|^4 need no normalised copy of n. A degenerate point (n = 0)
-    gets NaN curvature.
-    """
-    n = _cross(su, sv)
-    det = _dot(n, n)
-    E, F, G = _dot(su, su), _dot(su, sv), _dot(sv, sv)
-    L, M, N = _dot(suu, n), _dot(suv, n), _dot(svv, n)
-    length = np.sqrt(det)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        gaussian = (L * N - M * M) / (det * det)
-        mean = (2.0 * F * M - E * N - G * L) / (2.0 * det * length)
-    return n, length, mean, gaussian
-
-
-def _normalized(n: np.ndarray, length: np.ndarray) -> np.ndarray:
-    """Coordinate-first vectors (3, ...) divided by their ``length``; zero vectors stay zero."""
-    return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
-
-
 class Tessellator:
     """Samples a droplet's surface ``resolution`` times finer than its data grid."""
 
@@ -117,11 +81,9 @@ class Tessellator:
             self.v = np.linspace(v0, v1, (n - 1) * self.resolution + 1)
         p = droplet.degree
         self.lofter = lofter
-        Bu = basis_matrices(p, lofter.knots_u, self.u, 2, sparse=True)
-        Bv = basis_matrices(p, lofter.knots_v, self.v, 2, fold=n if lofter.periodic_v else None, sparse=True)
-        # stacked orders: Bv^(0..2) for the v stage, and per v order l the Bu^(k) with k + l <= 2
-        self._bv = sp.vstack(Bv, format="csr")
-        self._bu = [sp.vstack(Bu[:3 - l], format="csr") for l in range(3)]
+        self._bu = ev.Basis(p, lofter.knots_u, self.u, 2)
+        self._bv = ev.Basis(p, lofter.knots_v, self.v, 2)
+        self._wrap = p if lofter.periodic_v else 0  # a periodic net's first p columns repeat at its end
         Nu, Nv = self.u.size, self.v.size
         if self.layout == "polar":
             ring = np.arange(Nv)
@@ -158,33 +120,26 @@ class Tessellator:
         D = self._derivatives(P)
         D[0, 0] += origin[:, None, None]  # in place: D[0, 0] is a view of a table of this call's own
         su, sv = D[1, 0], D[0, 1]
-        n, length, H, K = _normal_and_curvature(su, sv, D[2, 0], D[1, 1], D[0, 2])
+        n = normalize(cross(su, sv))
+        H, K = mean_gaussian_from_forms(su, sv, D[2, 0], D[1, 1], D[0, 2], n)
         if self.layout != "polar":
             return SurfaceMesh(self._per_vertex(D[0, 0]), self.quads, self.triangles, self._per_vertex(H),
-                               self._per_vertex(K), lambda: self._per_vertex(_normalized(n, length)))
+                               self._per_vertex(K), lambda: self._per_vertex(n))
         # one apex vertex (row u = 0 collapsed): the mean of the limit normals Su x Suv over the
         # directions leaving it, and the curvature of the normal sections along those directions
-        limits = _cross(su[:, 0], D[1, 1][:, 0])
-        apex_normal = unit(_normalized(limits, np.sqrt(_dot(limits, limits))).mean(axis=1))
+        apex_normal = unit(normalize(cross(su[:, 0], D[1, 1][:, 0])).mean(axis=1))
         apex = curvature_from_normal_sections(apex_normal, su[:, 0].T, D[2, 0][:, 0].T)
         return SurfaceMesh(self._per_vertex(D[0, 0], D[0, 0][:, 0, 0]), self.quads, self.triangles,
                            self._per_vertex(H, apex.mean), self._per_vertex(K, apex.gaussian),
-                           lambda: self._per_vertex(_normalized(n, length), apex_normal))
+                           lambda: self._per_vertex(n, apex_normal))
 
     def _derivatives(self, P: np.ndarray) -> dict:
         """{(k, l): d^(k+l) S / du^k dv^l} for k + l <= 2 on the sample grid, coordinates first
-        (3, Nu, Nv) (views with contiguous rows): one sparse product along v on the coarse net for
-        all three orders, then one along u per v order for all its u orders."""
-        nu, nv, c = P.shape
-        Nu, Nv = self.u.size, self.v.size
-        rows = self._bv @ np.ascontiguousarray(P.transpose(1, 0, 2)).reshape(nv, nu * c)  # (3 Nv, nu c)
-        rows = np.ascontiguousarray(rows.reshape(3, Nv, nu, c).transpose(0, 2, 3, 1)).reshape(3, nu, c * Nv)
-        D = {}
-        for l, bu in enumerate(self._bu):
-            table = (bu @ rows[l]).reshape(3 - l, Nu, c, Nv)
-            for k in range(3 - l):
-                D[k, l] = table[k].transpose(1, 0, 2)
-        return D
+        (3, Nu, Nv): the engine's tensor-grid stages, one product along v on the coarse net for all
+        three orders, then one along u per v order."""
+        net = np.concatenate([P, P[:, :self._wrap]], axis=1) if self._wrap else P
+        rows = ev.v_stage(ev.v_major(net), net.shape, self._bv, 3)
+        return ev.u_stage(rows, net.shape, self._bu, _PAIRS)
 
     def _per_vertex(self, values: np.ndarray, apex=None) -> np.ndarray:
         """A field on the sample grid, (3, Nu, Nv) or (Nu, Nv), as one row per mesh vertex, (N, 3) or
