@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..nurbs.surface import NurbsSurface
-from .energy import EnergyModel
+from .energy import EnergyModel, volume_points_per_span
 from .model import Droplet
 
 _LINE_SAMPLES_PER_SPAN = 8
@@ -134,7 +134,9 @@ def diagnose(droplet: Droplet) -> Diagnostics:
     """All diagnostics of a droplet state (exact quadratures on its NURBS)."""
     surface = droplet.surface
     physics = droplet.physics
-    model = EnergyModel(droplet)
+    # the area on the volume's finer rule: converged to ~1e-12 from 10 x 10 on, where the solver's
+    # cheaper rule (p points per span) is within 3e-8 (10 x 10) to 1e-12 (32 x 32) of it
+    model = EnergyModel(droplet, volume_points_per_span(droplet.degree))
     P = droplet.control_points
     ev = model.evaluate(P, physics, gradient=False)
     target = physics.volume
