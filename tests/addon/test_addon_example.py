@@ -42,7 +42,9 @@ def test_summary_and_history_agree(example_run, bpy):
     assert summary["converged"] and summary["steps"] == len(rows) > 0
     d = summary["diagnostics"]
     assert abs(d["volume_rel_error"]) < 1e-9 and d["volume"] == pytest.approx(2 * np.pi / 3, rel=1e-9)
-    assert float(rows[-1]["energy"]) == pytest.approx(d["energy"], rel=1e-9)
+    # the history has the solver's energy (area and gravity on p points per span), the summary the
+    # diagnostics' (the finer volume rule): the same state, two quadratures of it
+    assert float(rows[-1]["energy"]) == pytest.approx(d["energy"], rel=1e-7)
     assert summary["addon"] == "bl_ext.user_default.droplet"  # the installed extension, not the sources
     # the hemisphere's volume pinned on its unit base under gravity G = 3: h = 0.85470, theta = 115.362
     settings = summary["settings"]
