@@ -127,3 +127,12 @@ def test_nearest_cubic_root():
     # (t - 1)(t + 3)(t - 4) = t^3 - 2 t^2 - 11 t + 12: the root nearest to 0 is 1
     assert solve_cubic_nearest(np.array([12.0, -11.0, -2.0, 1.0]), 0.0) == pytest.approx(1.0, abs=1e-14)
     assert math.isnan(solve_cubic_nearest(np.array([1.0, 0.0, 1.0, 0.0]), 0.0))  # 1 + t^2 = 0
+
+
+def test_block_diagonal_equals_scipys():
+    import scipy.sparse as sp
+    from engine.droplet.nodal import block_diagonal
+    blocks = [sp.random(5, 7, 0.3, format="csr", random_state=1), sp.csr_matrix((2, 3)),
+              sp.random(3, 4, 0.5, format="csr", random_state=2)]
+    ours, theirs = block_diagonal(blocks), sp.block_diag(blocks, format="csr")
+    assert ours.shape == theirs.shape and abs(ours - theirs).max() == 0

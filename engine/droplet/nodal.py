@@ -53,8 +53,9 @@ class QuadratureGrid:
         self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
         v_order = [int(kind == "Sv") for _, kind in kinds]
         self._Bu, self._BuT = Bu, [B.T.tocsr() for B in Bu]
-        self._forward_v = sp.block_diag([Bv[k] for k in v_order], format="csr")
-        self._backward_v = sp.block_diag([Bv[k].T for k in v_order], format="csr")
+        BvT = [B.T.tocsr() for B in Bv]
+        self._forward_v = block_diagonal([Bv[k] for k in v_order])
+        self._backward_v = block_diagonal([BvT[k] for k in v_order])
 
     def values(self, P: np.ndarray) -> np.ndarray:
         """The nodal components (k, Qv, Qu) of control points P (nu, nv, 3)."""
@@ -82,3 +83,18 @@ class QuadratureGrid:
             for k, comp in enumerate(picked):
                 grad[:, :, self._coords[comp]] += G[:, k]
         return grad
+
+
+def block_diagonal(blocks: list[sp.csr_matrix]) -> sp.csr_matrix:
+    """The block-diagonal CSR matrix of CSR blocks, by concatenating their arrays.
+
+    Same result as ``scipy.sparse.block_diag(blocks, format="csr")`` without its COO round trip,
+    which costs more than the rest of building a quadrature grid on small droplets.
+    """
+    rows = np.cumsum([0] + [B.shape[0] for B in blocks])
+    cols = np.cumsum([0] + [B.shape[1] for B in blocks])
+    starts = np.cumsum([0] + [B.nnz for B in blocks])
+    indptr = np.concatenate([[0]] + [B.indptr[1:] + start for B, start in zip(blocks, starts)])
+    indices = np.concatenate([B.indices + col for B, col in zip(blocks, cols)])
+    data = np.concatenate([B.data for B in blocks])
+    return sp.csr_matrix((data, indices, indptr), shape=(int(rows[-1]), int(cols[-1])))
