@@ -2,8 +2,9 @@
 
 1. Per step (re-loft, geometry, update) on 64 x 64 and 32 x 32 grids: every step of relaxations
    in progress from perturbed caps (pinned and free lines, several seeds), the converging last
-   step left out; median and spread, split into plain steps (one quasi-Newton update: trial
-   fields, volume restoration, energy and gradient, re-loft of the data points) and special
+   step left out; median and spread, split into plain steps (one quasi-Newton update: the
+   direction, volume restoration and energy of the trial, the gradient of the accepted point, the
+   data points re-lofted from the control points) and special
    steps that also re-base the directions or resample the grid. Goal: <= 5 ms at 64 x 64.
 2. Whole relaxations on 32 x 32 from the tests' perturbed starts for the four reference cases of
    issue 3 section 4, solver construction included, with the apex height against its reference.
