@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..geometry.fundamental_forms import cross
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
 from .model import Droplet, Physics
@@ -257,14 +258,11 @@ def _area_block(X: np.ndarray, W: np.ndarray, A: np.ndarray | None, sums: np.nda
     d|n|/dSv = n/|n| x Su for the area, dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0) for gravity.
     """
     z, xu, yu, zu, xv, yv, zv = X
-    nx = yu * zv
-    nx -= zu * yv
-    ny = zu * xv
-    ny -= xu * zv
-    J = xu * yv
-    J -= xv * yu
-    dA = nx * nx
-    dA += ny * ny
+    Su, Sv = X[1:4], X[4:7]
+    n = cross(Su, Sv)  # (nx, ny, J)
+    J = n[2]
+    dA = n[0] * n[0]
+    dA += n[1] * n[1]
     dA += J * J
     np.sqrt(dA, out=dA)
     sums[0] += np.vdot(W, dA)
@@ -277,10 +275,9 @@ def _area_block(X: np.ndarray, W: np.ndarray, A: np.ndarray | None, sums: np.nda
     if A is None:
         return
     np.maximum(dA, 1e-300, out=dA)
-    inv = np.divide(W, dA, out=dA)
-    mx, my, mz = nx * inv, ny * inv, J * inv  # W * unit normal
-    _cross_into(xv, yv, zv, mx, my, mz, A[1:4])  # Sv x m
-    _cross_into(mx, my, mz, xu, yu, zu, A[4:7])  # m x Su
+    m = n * np.divide(W, dA, out=dA)  # W * unit normal
+    cross(Sv, m, out=A[1:4])
+    cross(m, Su, out=A[4:7])
     if gz is None:
         A[0] = 0.0
         return
@@ -314,13 +311,3 @@ def _volume_block(X: np.ndarray, W: np.ndarray, A: np.ndarray | None, sums: np.n
     np.multiply(yu, zW, out=A[3])
     np.negative(A[3], out=A[3])
     np.multiply(xu, zW, out=A[4])
-
-
-def _cross_into(ax, ay, az, bx, by, bz, out: np.ndarray) -> None:
-    """out[0:3] = a x b, componentwise on planes."""
-    np.multiply(ay, bz, out=out[0])
-    out[0] -= az * by
-    np.multiply(az, bx, out=out[1])
-    out[1] -= ax * bz
-    np.multiply(ax, by, out=out[2])
-    out[2] -= ay * bx
