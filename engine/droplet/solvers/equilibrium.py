@@ -120,11 +120,18 @@ class EquilibriumSolver(Stepper):
         self.rebases += 1
 
     def _restore_volume(self) -> None:
-        t = self.volume_D.offset(self.P, self.state.physics.volume)
+        """Move to the target volume along the restoring direction and evaluate there.
+
+        As in a line-search trial, the restoring cubic's nodal values serve the evaluation too.
+        """
+        restored = self.volume_D.restore(self.P, self.state.physics.volume)
+        t = restored.t
         if not np.isfinite(t):
             raise ValueError("volume: the target volume cannot be reached from this shape by a smooth "
                              "offset; start from a shape closer to it")
-        self._set_state(self.P + t * self.D, self.w + t * self.h)
+        P = self.P + t * self.D
+        ev = self.model.add_gradient(self.model.evaluate(P, self.state.physics, gradient=False, restored=restored))
+        self._set_state(P, self.w + t * self.h, ev)
 
     def _set_state(self, P: np.ndarray, w: np.ndarray, ev: Evaluation | None = None) -> None:
         """Adopt control points P with their unknowns and evaluation."""
