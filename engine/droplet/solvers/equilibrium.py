@@ -130,8 +130,7 @@ class EquilibriumSolver(Stepper):
             raise ValueError("volume: the target volume cannot be reached from this shape by a smooth "
                              "offset; start from a shape closer to it")
         P = self.P + t * self.D
-        ev = self.model.add_gradient(self.model.evaluate(P, self.state.physics, gradient=False, restored=restored))
-        self._set_state(P, self.w + t * self.h, ev)
+        self._set_state(P, self.w + t * self.h, self.model.evaluate(P, self.state.physics, restored=restored))
 
     def _set_state(self, P: np.ndarray, w: np.ndarray, ev: Evaluation | None = None) -> None:
         """Adopt control points P with their unknowns and evaluation."""
