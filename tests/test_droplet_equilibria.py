@@ -79,7 +79,18 @@ def test_free_line_with_gravity_matches_young_laplace():
 @pytest.mark.parametrize("young", [60.0, 120.0])
 def test_energy_never_increases_and_volume_is_held_every_step(young):
     drop = random_bumps(spherical_cap(24, volume=1.0, contact_line="free", young_angle=young), 0.05, 3)
-    solver = make_solver(drop).run()
+    solver = make_solver(drop)
+
+    def direct_volume_error() -> float:  # the volume rule's own quadrature, not the restoring cubic's value
+        volume = solver.model.evaluate(solver.P, drop.physics, gradient=False).volume
+        return abs(volume - 1.0)
+
+    errors = [direct_volume_error()]
+    while not solver.done:
+        solver.step()
+        errors.append(direct_volume_error())
+    assert max(errors) < 1e-10
+    assert solver.resamples > 0  # the restorations after resampling are among those checked
     energies = np.array([solver.start.energy] + [r.energy for r in solver.history])  # step 0 first
     assert np.all(np.diff(energies) <= 1e-12 * abs(energies[0]))
     assert max(abs(r.volume_rel_error) for r in solver.history) < 1e-10
