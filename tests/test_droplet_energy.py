@@ -129,10 +129,40 @@ def test_nearest_cubic_root():
     assert math.isnan(solve_cubic_nearest(np.array([1.0, 0.0, 1.0, 0.0]), 0.0))  # 1 + t^2 = 0
 
 
-def test_block_diagonal_equals_scipys():
-    import scipy.sparse as sp
-    from engine.droplet.nodal import block_diagonal
-    blocks = [sp.random(5, 7, 0.3, format="csr", random_state=1), sp.csr_matrix((2, 3)),
-              sp.random(3, 4, 0.5, format="csr", random_state=2)]
-    ours, theirs = block_diagonal(blocks), sp.block_diag(blocks, format="csr")
-    assert ours.shape == theirs.shape and abs(ours - theirs).max() == 0
+@pytest.mark.parametrize("shape", [("cap", 64, 3), ("cap", 12, 3), ("cap", 8, 5), ("cap", 10, 2),
+                                   ("dome", 9, 3), ("dome", 20, 4)])
+@pytest.mark.parametrize("ng", [2, 5])
+def test_span_products_equal_the_basis_matrices(shape, ng):
+    """Forward and transposed products by spans (strided windows, periodic wrap, open ends, and
+    the plain fallback of few spans) against the basis matrices of A2.3, orders mixed per component."""
+    from engine.droplet.span_products import SpanProducts
+    from engine.nurbs.basis import basis_matrices
+    from engine.nurbs.quadrature import span_rule
+    kind, grid, p = shape
+    drop = spherical_cap(grid, p, base_radius=1.0, volume=1.0) if kind == "cap" else quartic_dome(grid, p)
+    lofter, nv = drop.lofter, drop.shape[1]
+    nodes, _ = span_rule(lofter.knots_v, p, ng)
+    B = basis_matrices(p, lofter.knots_v, nodes, 1, fold=nv if lofter.periodic_v else None)
+    orders = [0, 1, 1, 0, 1]
+    products = SpanProducts(p, lofter.knots_v, nodes, ng, nv, lofter.periodic_v, orders)
+    rng = np.random.default_rng(grid)
+    T = rng.standard_normal((5, nv + products.pad, 6))
+    A = rng.standard_normal((5, nodes.size, 6))
+    forward = np.stack([np.asarray(B[o]) @ T[k, :nv] for k, o in enumerate(orders)])
+    backward = np.stack([np.asarray(B[o]).T @ A[k] for k, o in enumerate(orders)])
+    assert np.abs(products.forward(T) - forward).max() < 1e-13 * np.abs(forward).max()
+    assert np.abs(products.backward(A) - backward).max() < 1e-13 * np.abs(backward).max()
+
+
+def test_span_products_with_a_repeated_knot_fall_back_to_plain_products():
+    from engine.droplet.span_products import SpanProducts
+    from engine.nurbs.basis import basis_matrices
+    from engine.nurbs.quadrature import span_rule
+    knots = np.array([0, 0, 0, 0, 0.2, 0.4, 0.4, 0.6, 0.8, 1, 1, 1, 1.0])  # a double knot at 0.4
+    nodes, _ = span_rule(knots, 3, 4)
+    B = basis_matrices(3, knots, nodes, 1)
+    products = SpanProducts(3, knots, nodes, 4, knots.size - 4, False, [0, 1])
+    rng = np.random.default_rng(3)
+    T, A = rng.standard_normal((2, knots.size - 4, 5)), rng.standard_normal((2, nodes.size, 5))
+    assert np.allclose(products.forward(T), [np.asarray(B[0]) @ T[0], np.asarray(B[1]) @ T[1]], rtol=0, atol=1e-13)
+    assert np.allclose(products.backward(A), [np.asarray(B[0]).T @ A[0], np.asarray(B[1]).T @ A[1]], rtol=0, atol=1e-12)

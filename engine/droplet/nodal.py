@@ -3,8 +3,9 @@
 The energy needs a few numbers per quadrature node: the height z and components of the tangents
 Su, Sv. Each is linear in the control points P: B_v P_c B_u^T with the values or derivatives of
 the basis at the nodes. ``QuadratureGrid.values(P)`` computes the chosen components with one
-sparse product per direction; ``pull_back`` maps derivatives by those nodal numbers (adjoints)
-back to a derivative by P with the transposed products.
+product per direction (a sparse one along u; along v, where the outputs are large, batched dense
+products span by span, ``span_products``); ``pull_back`` maps derivatives by those nodal numbers
+(adjoints) back to a derivative by P with the transposed products.
 
 Layout: component-major, ``values[k, j, i]`` at node (u_i, v_j) for component k. Every component
 is a contiguous (Qv, Qu) plane, and kernels walk the planes in row blocks of about ``BLOCK_NODES``
@@ -14,10 +15,10 @@ elementwise passes 2-3x faster than over whole planes.
 from __future__ import annotations
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
+from .span_products import SpanProducts
 
 BLOCK_NODES = 12288
 
@@ -45,17 +46,13 @@ class QuadratureGrid:
         Qv, Qu = self.W.shape
         rows = max(1, BLOCK_NODES // Qu)
         self.blocks = [slice(j, min(j + rows, Qv)) for j in range(0, Qv, rows)]
-        fold_v = nv if lofter.periodic_v else None
         Bu = basis_matrices(degree, lofter.knots_u, xu, 1, sparse=True)  # values, d/du: (Qu, nu)
-        Bv = basis_matrices(degree, lofter.knots_v, xv, 1, fold=fold_v, sparse=True)  # (Qv, nv)
         kinds = [_KINDS[name] for name in self.components]
         self._coords = np.array([c for c, _ in kinds])
         self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
         v_order = [int(kind == "Sv") for _, kind in kinds]
         self._Bu, self._BuT = Bu, [B.T.tocsr() for B in Bu]
-        BvT = [B.T.tocsr() for B in Bv]
-        self._forward_v = block_diagonal([Bv[k] for k in v_order])
-        self._backward_v = block_diagonal([BvT[k] for k in v_order])
+        self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order)
 
     def values(self, P: np.ndarray) -> np.ndarray:
         """The nodal components (k, Qv, Qu) of control points P (nu, nv, 3)."""
@@ -63,16 +60,16 @@ class QuadratureGrid:
         Qu = self.nodes_u.size
         Pt = np.ascontiguousarray(P.transpose(1, 2, 0)).reshape(nv * 3, nu)  # rows (l, c)
         T = [(B @ Pt.T).T.reshape(nv, 3, Qu) for B in self._Bu]  # u-contracted: T[l, c, i]
-        stacked = np.empty((len(self.components), nv, Qu))
+        stacked = np.empty((len(self.components), nv + self._v.pad, Qu))
         for k, (c, order) in enumerate(zip(self._coords, self._u_order)):
-            stacked[k] = T[order][:, c]
-        return (self._forward_v @ stacked.reshape(-1, Qu)).reshape(len(self.components), -1, Qu)
+            stacked[k, :nv] = T[order][:, c]
+        return self._v.forward(stacked)
 
     def pull_back(self, adjoints: np.ndarray) -> np.ndarray:
         """d(quantity)/dP (nu, nv, 3) from its derivatives by the nodal components (k, Qv, Qu)."""
         nu, nv = self.shape
         Qu = self.nodes_u.size
-        U = (self._backward_v @ adjoints.reshape(-1, Qu)).reshape(-1, nv, Qu)  # (k, nv, Qu)
+        U = self._v.backward(adjoints)  # (k, nv, Qu)
         grad = np.zeros((nu, nv, 3))
         for order in (0, 1):
             picked = np.flatnonzero(self._u_order == order)
@@ -83,18 +80,3 @@ class QuadratureGrid:
             for k, comp in enumerate(picked):
                 grad[:, :, self._coords[comp]] += G[:, k]
         return grad
-
-
-def block_diagonal(blocks: list[sp.csr_matrix]) -> sp.csr_matrix:
-    """The block-diagonal CSR matrix of CSR blocks, by concatenating their arrays.
-
-    Same result as ``scipy.sparse.block_diag(blocks, format="csr")`` without its COO round trip,
-    which costs more than the rest of building a quadrature grid on small droplets.
-    """
-    rows = np.cumsum([0] + [B.shape[0] for B in blocks])
-    cols = np.cumsum([0] + [B.shape[1] for B in blocks])
-    starts = np.cumsum([0] + [B.nnz for B in blocks])
-    indptr = np.concatenate([[0]] + [B.indptr[1:] + start for B, start in zip(blocks, starts)])
-    indices = np.concatenate([B.indices + col for B, col in zip(blocks, cols)])
-    data = np.concatenate([B.data for B in blocks])
-    return sp.csr_matrix((data, indices, indptr), shape=(int(rows[-1]), int(cols[-1])))

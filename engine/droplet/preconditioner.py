@@ -19,31 +19,18 @@ import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..nurbs.basis import _ders_basis, _find_span
 from ..nurbs.quadrature import span_rule
 from .dofs import NormalDofs
 from .lofting_bases import tensor
 from .model import Droplet
+from .span_products import span_basis
 
 _BAND_ENTRIES = 2 ** 24  # larger bands (grids above ~150 x 150) are factorised as sparse matrices
 
 
-def _span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
-    """Per knot span: the control indices its basis touches (S, p + 1) and the values and first
-    derivatives of those basis functions at its ng nodes (S, ng, 2, p + 1)."""
-    n = knots.size - degree - 1
-    span = _find_span(degree, knots, n, nodes)
-    values = _ders_basis(degree, knots, span, nodes, 1)
-    first = span[::ng]
-    index = first[:, None] - degree + np.arange(degree + 1)
-    if fold is not None:
-        index = index % fold
-    return index, values.reshape(first.size, ng, 2, degree + 1)
-
-
 def _dense(index: np.ndarray, values: np.ndarray, width: int) -> np.ndarray:
     """The basis matrices (2, S ng, width) of values and first derivatives at all nodes, from the
-    per-span bases of :func:`_span_basis` (functions folded onto one column add up)."""
+    per-span bases of :func:`span_basis` (functions folded onto one column add up)."""
     spans, ng, orders, k = values.shape
     node = np.arange(spans * ng).reshape(spans, ng)
     flat = (np.arange(orders)[:, None] * (spans * ng) + node[:, :, None, None]) * width + index[:, None, None, :]
@@ -92,8 +79,8 @@ class MetricAssembler:
         fold = nv if lofter.periodic_v else None
         self.xu, self.wu = span_rule(lofter.knots_u, p, ng)
         self.xv, self.wv = span_rule(lofter.knots_v, p, ng)
-        iu, Nu = _span_basis(p, lofter.knots_u, self.xu, ng, None)
-        iv, Nv = _span_basis(p, lofter.knots_v, self.xv, ng, fold)
+        iu, Nu = span_basis(p, lofter.knots_u, self.xu, ng, None)
+        iv, Nv = span_basis(p, lofter.knots_v, self.xv, ng, fold)
         self.Bu, self.Bv = _dense(iu, Nu, nu), _dense(iv, Nv, nv)  # the geometry at the nodes
         self.Su, self.Sv = iu.shape[0], iv.shape[0]
         self._stage_factors(Nu, Nv)

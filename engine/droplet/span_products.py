@@ -1,0 +1,105 @@
+"""Products with a B-spline basis sampled span by span: the quadrature grids' v stage.
+
+A Gauss-Legendre rule puts ng nodes on every knot span, and the p + 1 basis functions that live
+on a span are the same for all its nodes. So the basis matrix B (S ng, n) of one direction is a
+stack of dense (ng, p + 1) blocks, block s touching the control rows start_s .. start_s + p. When
+the starts are consecutive (start_s = s: distinct interior knots, as loftings have), the inputs
+a block needs are a sliding window over the control rows, and
+
+- forward, B T: node rows of span s = block_s @ T[s : s + p + 1];
+- backward, B^T A: control row l = (its column of the blocks touching it) @ A[(l - p) ng : (l + 1) ng],
+  a window of (p + 1) ng consecutive node rows, for every row away from the ends;
+
+each is one batched matrix product over strided views, without copies (2-2.5x faster than a CSR
+product on a 64 x 64 droplet's volume rule). A periodic direction (folded onto its n distinct
+control rows) wraps: the forward input gets p rows appended (``pad``), the backward's first p
+rows add the end of A. Rows near the ends take two small dense products. A repeated knot, or
+fewer than 2p spans, falls back to plain dense products. Arrays are component-major:
+(k, rows, M), one basis order (value or derivative) per component k.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numpy.lib.stride_tricks import as_strided
+
+from ..nurbs.basis import _ders_basis, _find_span
+
+
+def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
+    """Per knot span: the control indices its basis touches (S, p + 1) and the values and first
+    derivatives of those basis functions at its ng nodes (S, ng, 2, p + 1)."""
+    n = knots.size - degree - 1
+    span = _find_span(degree, knots, n, nodes)
+    values = _ders_basis(degree, knots, span, nodes, 1)
+    first = span[::ng]
+    index = first[:, None] - degree + np.arange(degree + 1)
+    if fold is not None:
+        index = index % fold
+    return index, values.reshape(first.size, ng, 2, degree + 1)
+
+
+class SpanProducts:
+    """B T and B^T A for one direction's basis at ng nodes per span, one order per component.
+
+    ``orders`` (k,): 0 for the values, 1 for the first derivatives, per component. ``count``: the
+    number of distinct control rows n (a periodic basis is folded onto them when ``periodic``).
+    """
+
+    def __init__(self, degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, count: int,
+                 periodic: bool, orders: "list[int] | np.ndarray"):
+        p, self.ng, self.count, self.periodic = degree, ng, count, periodic
+        index, values = span_basis(degree, knots, nodes, ng, count if periodic else None)
+        S = index.shape[0]
+        self.spans, self.width = S, p + 1
+        self.pad = p if periodic else 0
+        orders = np.asarray(orders, dtype=int)
+        blocks = np.ascontiguousarray(values[:, :, orders, :].transpose(2, 0, 1, 3))  # (k, S, ng, p + 1)
+        self._forward = blocks
+        k, Q = orders.size, S * ng
+        BT = np.zeros((k, count, Q))  # the transposed basis, dense: only its pieces are kept
+        node = np.arange(Q).reshape(S, ng)
+        for r in range(p + 1):
+            BT[:, index[:, r, None], node] += blocks[..., r]
+        consecutive = np.array_equal(index[:, 0], np.arange(S)) and S == (count if periodic else count - p)
+        # plain dense products when spans repeat a start (a repeated knot) or are too few to have
+        # interior rows apart from the head and end rows
+        self._dense = BT if not consecutive or S < 2 * p else None
+        if self._dense is None:
+            rows = np.arange(p, S)  # interior rows l: their nodes are the window (l - p) ng .. (l + 1) ng
+            window = (rows[:, None] - p) * ng + np.arange((p + 1) * ng)
+            self._interior = np.ascontiguousarray(BT[:, rows[:, None], window][:, :, None, :])
+            self._head = np.ascontiguousarray(BT[:, :p, :p * ng])  # rows 0 .. p - 1 from the first nodes,
+            self._end = np.ascontiguousarray(BT[:, :p, Q - p * ng:] if periodic  # wrapped from the last ones
+                                             else BT[:, S:, Q - p * ng:])  # (open) rows S .. n - 1
+
+    def forward(self, T: np.ndarray) -> np.ndarray:
+        """B T: T (k, count + pad, M) -> (k, S ng, M). A periodic T's last ``pad`` rows are
+        overwritten with its first ones (the wrapped control rows)."""
+        k, rows, M = T.shape
+        if self._dense is not None:
+            return np.matmul(self._dense.transpose(0, 2, 1), T[:, :self.count])
+        if self.pad:
+            T[:, self.count:] = T[:, :self.pad]
+        T = np.ascontiguousarray(T)
+        sk, sr, sm = T.strides
+        view = as_strided(T, shape=(k, self.spans, self.width, M), strides=(sk, sr, sr, sm))
+        out = np.matmul(self._forward, view)  # (k, S, ng, M)
+        return out.reshape(k, self.spans * self.ng, M)
+
+    def backward(self, A: np.ndarray) -> np.ndarray:
+        """B^T A: A (k, S ng, M) -> (k, count, M)."""
+        A = np.ascontiguousarray(A)
+        k, Q, M = A.shape
+        if self._dense is not None:
+            return np.matmul(self._dense, A)
+        p, ng, S = self.width - 1, self.ng, self.spans
+        out = np.empty((k, self.count, M))
+        sk, sr, sm = A.strides
+        view = as_strided(A, shape=(k, S - p, self.width * ng, M), strides=(sk, ng * sr, sr, sm))
+        np.matmul(self._interior, view, out=out[:, p:S, None, :])
+        np.matmul(self._head, A[:, :p * ng], out=out[:, :p])
+        if self.periodic:
+            out[:, :p] += np.matmul(self._end, A[:, Q - p * ng:])
+        else:
+            np.matmul(self._end, A[:, Q - p * ng:], out=out[:, S:])
+        return out
