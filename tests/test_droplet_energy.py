@@ -152,6 +152,11 @@ def test_span_products_equal_the_basis_matrices(shape, ng):
     backward = np.stack([np.asarray(B[o]).T @ A[k] for k, o in enumerate(orders)])
     assert np.abs(products.forward(T) - forward).max() < 1e-13 * np.abs(forward).max()
     assert np.abs(products.backward(A) - backward).max() < 1e-13 * np.abs(backward).max()
+    if not lofter.periodic_v:  # the u stage's form: X B^T and Y B, rows of samples
+        for k, o in enumerate(orders):
+            X, Y = T[k, :nv].T, A[k].T
+            assert np.abs(products.right(X, k) - X @ np.asarray(B[o]).T).max() < 1e-13 * np.abs(X).max() * 4
+            assert np.abs(products.right_transposed(Y, k) - Y @ np.asarray(B[o])).max() < 1e-12 * np.abs(Y).max()
 
 
 def test_span_products_with_a_repeated_knot_fall_back_to_plain_products():

@@ -3,9 +3,9 @@
 The energy needs a few numbers per quadrature node: the height z and components of the tangents
 Su, Sv. Each is linear in the control points P: B_v P_c B_u^T with the values or derivatives of
 the basis at the nodes. ``QuadratureGrid.values(P)`` computes the chosen components with one
-product per direction (a sparse one along u; along v, where the outputs are large, batched dense
-products span by span, ``span_products``); ``pull_back`` maps derivatives by those nodal numbers
-(adjoints) back to a derivative by P with the transposed products.
+product per direction, each a batched product span by span (``span_products``); ``pull_back``
+maps derivatives by those nodal numbers (adjoints) back to a derivative by P with the transposed
+products.
 
 Layout: component-major, ``values[k, j, i]`` at node (u_i, v_j) for component k. Every component
 is a contiguous (Qv, Qu) plane, and kernels walk the planes in row blocks of about ``BLOCK_NODES``
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
 from .span_products import SpanProducts
 
@@ -46,12 +45,11 @@ class QuadratureGrid:
         Qv, Qu = self.W.shape
         rows = max(1, BLOCK_NODES // Qu)
         self.blocks = [slice(j, min(j + rows, Qv)) for j in range(0, Qv, rows)]
-        Bu = basis_matrices(degree, lofter.knots_u, xu, 1, sparse=True)  # values, d/du: (Qu, nu)
         kinds = [_KINDS[name] for name in self.components]
         self._coords = np.array([c for c, _ in kinds])
         self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
         v_order = [int(kind == "Sv") for _, kind in kinds]
-        self._Bu, self._BuT = Bu, [B.T.tocsr() for B in Bu]
+        self._u = SpanProducts(degree, lofter.knots_u, xu, points_per_span, nu, False, (0, 1))  # values, d/du
         self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order)
 
     def values(self, P: np.ndarray) -> np.ndarray:
@@ -59,7 +57,7 @@ class QuadratureGrid:
         nu, nv = self.shape
         Qu = self.nodes_u.size
         Pt = np.ascontiguousarray(P.transpose(1, 2, 0)).reshape(nv * 3, nu)  # rows (l, c)
-        T = [(B @ Pt.T).T.reshape(nv, 3, Qu) for B in self._Bu]  # u-contracted: T[l, c, i]
+        T = [self._u.right(Pt, order).reshape(nv, 3, Qu) for order in (0, 1)]  # u-contracted: T[l, c, i]
         stacked = np.empty((len(self.components), nv + self._v.pad, Qu))
         for k, (c, order) in enumerate(zip(self._coords, self._u_order)):
             stacked[k, :nv] = T[order][:, c]
@@ -75,8 +73,7 @@ class QuadratureGrid:
             picked = np.flatnonzero(self._u_order == order)
             if picked.size == 0:
                 continue
-            G = self._BuT[order] @ np.ascontiguousarray(U[picked].transpose(2, 0, 1)).reshape(Qu, -1)
-            G = G.reshape(nu, picked.size, nv)
+            G = self._u.right_transposed(U[picked].reshape(-1, Qu), order).reshape(picked.size, nv, nu)
             for k, comp in enumerate(picked):
-                grad[:, :, self._coords[comp]] += G[:, k]
+                grad[:, :, self._coords[comp]] += G[k].T
         return grad

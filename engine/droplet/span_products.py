@@ -103,3 +103,34 @@ class SpanProducts:
         else:
             np.matmul(self._end, A[:, Q - p * ng:], out=out[:, S:])
         return out
+
+    def right(self, X: np.ndarray, k: int) -> np.ndarray:
+        """X B_k^T for an open direction: X (R, count) -> (R, S ng), the basis of component k."""
+        if self._dense is not None:
+            return X @ self._dense[k]
+        if self.periodic:
+            raise ValueError("right products are for open directions")
+        R = X.shape[0]
+        X = np.ascontiguousarray(X)
+        sr, sc = X.strides
+        view = as_strided(X, shape=(self.spans, R, self.width), strides=(sc, sr, sc))
+        out = np.empty((R, self.spans, self.ng))
+        np.matmul(view, self._forward[k].transpose(0, 2, 1), out=out.transpose(1, 0, 2))
+        return out.reshape(R, -1)
+
+    def right_transposed(self, Y: np.ndarray, k: int) -> np.ndarray:
+        """Y B_k for an open direction: Y (R, S ng) -> (R, count)."""
+        if self._dense is not None:
+            return Y @ self._dense[k].T
+        if self.periodic:
+            raise ValueError("right products are for open directions")
+        p, ng, S = self.width - 1, self.ng, self.spans
+        Y = np.ascontiguousarray(Y)
+        R, Q = Y.shape
+        out = np.empty((R, self.count))
+        sr, sc = Y.strides
+        view = as_strided(Y, shape=(S - p, R, self.width * ng), strides=(ng * sc, sr, sc))
+        np.matmul(view, self._interior[k, :, 0, :, None], out=out[:, p:S].T[:, :, None])
+        np.matmul(Y[:, :p * ng], self._head[k].T, out=out[:, :p])
+        np.matmul(Y[:, Q - p * ng:], self._end[k].T, out=out[:, S:])
+        return out
