@@ -55,6 +55,7 @@ class SpanProducts:
         orders = np.asarray(orders, dtype=int)
         blocks = np.ascontiguousarray(values[:, :, orders, :].transpose(2, 0, 1, 3))  # (k, S, ng, p + 1)
         self._forward = blocks
+        self._forward_t = np.ascontiguousarray(blocks.transpose(0, 1, 3, 2))  # (k, S, p + 1, ng): right()
         k, Q = orders.size, S * ng
         BT = np.zeros((k, count, Q))  # the transposed basis, dense: only its pieces are kept
         node = np.arange(Q).reshape(S, ng)
@@ -68,6 +69,7 @@ class SpanProducts:
             rows = np.arange(p, S)  # interior rows l: their nodes are the window (l - p) ng .. (l + 1) ng
             window = (rows[:, None] - p) * ng + np.arange((p + 1) * ng)
             self._interior = np.ascontiguousarray(BT[:, rows[:, None], window][:, :, None, :])
+            self._interior_t = np.ascontiguousarray(self._interior.transpose(0, 1, 3, 2))  # right_transposed()
             self._head = np.ascontiguousarray(BT[:, :p, :p * ng])  # rows 0 .. p - 1 from the first nodes,
             self._end = np.ascontiguousarray(BT[:, :p, Q - p * ng:] if periodic  # wrapped from the last ones
                                              else BT[:, S:, Q - p * ng:])  # (open) rows S .. n - 1
@@ -115,7 +117,7 @@ class SpanProducts:
         sr, sc = X.strides
         view = as_strided(X, shape=(self.spans, R, self.width), strides=(sc, sr, sc))
         out = np.empty((R, self.spans, self.ng))
-        np.matmul(view, self._forward[k].transpose(0, 2, 1), out=out.transpose(1, 0, 2))
+        np.matmul(view, self._forward_t[k], out=out.transpose(1, 0, 2))
         return out.reshape(R, -1)
 
     def right_transposed(self, Y: np.ndarray, k: int) -> np.ndarray:
@@ -130,7 +132,7 @@ class SpanProducts:
         out = np.empty((R, self.count))
         sr, sc = Y.strides
         view = as_strided(Y, shape=(S - p, R, self.width * ng), strides=(ng * sc, sr, sc))
-        np.matmul(view, self._interior[k, :, 0, :, None], out=out[:, p:S].T[:, :, None])
+        np.matmul(view, self._interior_t[k], out=out[:, p:S].T[:, :, None])
         np.matmul(Y[:, :p * ng], self._head[k].T, out=out[:, :p])
         np.matmul(Y[:, Q - p * ng:], self._end[k].T, out=out[:, S:])
         return out
