@@ -121,3 +121,20 @@ def test_other_degrees_reach_the_same_cap(degree):
     assert_rel(d.base_radius["mean"], ref["a"], 1e-4)
     assert_rel(d.apex_height, ref["h"], 1e-4)
     assert_line(d.contact_angle_deg, 60.0, 0.05)
+
+
+@pytest.mark.parametrize("degree", [3, 5])
+def test_coarse_grid_free_line_recedes_to_the_young_angle(degree):
+    """From a 45-degree cap of volume 1, Young angle 90: the line recedes to the hemisphere.
+
+    On 8 azimuths a degree-5 periodic basis numbers its control points two azimuth steps before the
+    data points. Motion directions taken at the data points were a quarter turn off there: the
+    contact line could only slide along itself, and the 45-degree cap was reported as converged
+    (energy 23 % too high). Coarse grid, so coarse tolerances (the issue's are for the default grid).
+    """
+    R = (3.0 / (2.0 * np.pi)) ** (1.0 / 3.0)
+    drop = spherical_cap(8, degree, volume=1.0, contact_angle=45.0, contact_line="free", young_angle=90.0)
+    d = relaxed(drop).diagnostics
+    assert_rel(d.energy, 2.0 * np.pi * R * R, 1e-5)
+    assert_rel(d.apex_height, R, 2e-4)
+    assert_line(d.contact_angle_deg, 90.0, 0.1)

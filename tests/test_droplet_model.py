@@ -237,3 +237,18 @@ def test_bump_has_its_amplitude_at_the_centre_and_its_width():
     expected = 0.03 * np.exp(-0.5 * d ** 2 / 0.2 ** 2)
     assert abs(grown[12, 5] - 0.03) < 1e-5
     assert np.abs(grown[interior] - expected[interior]).max() < 1e-5
+
+
+@pytest.mark.parametrize("degree", [2, 3, 4, 5, 6])
+@pytest.mark.parametrize("n", [8, 12])
+def test_free_contact_line_control_points_move_radially(degree, n):
+    """On a spherical cap every contact-line control point sits on a ray from the axis (at its own
+    Greville azimuth, which for degree >= 3 is not its data point's): its unknown moves it along that
+    ray, the outward normal of the line there, whatever the degree."""
+    from engine.droplet.dofs import NormalDofs
+    drop = spherical_cap(n, degree, volume=1.0, contact_angle=45.0, contact_line="free")
+    dofs = NormalDofs(drop)
+    line = drop.control_points[-1]
+    radial = line[:, :2] / np.linalg.norm(line[:, :2], axis=1)[:, None]
+    np.testing.assert_allclose(dofs.directions[-1, :, :2], radial, atol=1e-12)
+    np.testing.assert_allclose(dofs.directions[-1, :, 2], 0.0, atol=1e-15)

@@ -22,6 +22,7 @@ import scipy.sparse as sp
 
 from ..geometry.fundamental_forms import cross, normalize, tangent_frame, unit
 from .lofting_bases import lofting_bases, tensor
+from ..nurbs.validation import check_choice
 from .model import Droplet
 
 
@@ -38,22 +39,31 @@ def _apex_normal(droplet: Droplet, net: np.ndarray) -> np.ndarray:
     a collapsed edge's point (exact where the apex has a tangent plane).
     """
     bases = lofting_bases(droplet.lofter)
-    Bu, _ = bases.data
+    Bu, _ = bases.at_control
     row = np.tensordot(Bu[1, 0], net, axes=1)  # (nv, 3): d/du of the net at u = 0 (the apex row)
     su, suv = (bases.apex_v @ row).transpose(0, 2, 1)  # (3, APEX_AZIMUTHS) each
     mean = normalize(cross(su, suv)).mean(axis=1)
     return mean / np.linalg.norm(mean)
 
 
-def motion_directions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
-    """Unit directions (m, n, 3) for every control point and a mask of those that may move.
+def motion_directions(droplet: Droplet, at: str = "data") -> tuple[np.ndarray, np.ndarray]:
+    """Unit directions (m, n, 3) for every point and a mask of those that may move.
 
-    Directions are taken at the data parameters, next to each control point's Greville abscissa.
+    ``at="data"``: for the data points, at their parameters (what the perturbations move).
+    ``at="control"``: for the control points, at their Greville abscissae
+    (``LoftingBases.control_sites``), where the surface moves most when the point moves (the
+    solver's unknowns). The two differ along a periodic direction: its control column j sits
+    (p - 1) // 2 azimuth steps before data column j, so data directions given to control points
+    are turned - at degree 5 on 8 azimuths by a quarter turn, and a free contact line then only
+    slides along itself and cannot spread or recede.
+
     The tangents are products of the cached basis matrices with the control net relative to its
     first point (derivatives do not see the shift, and next to a collapsed apex they are then
     exact multiples of the distance from it, as in NurbsSurface).
     """
-    Bu, Bv = lofting_bases(droplet.lofter).data
+    check_choice(at, "at", ("data", "control"))
+    bases = lofting_bases(droplet.lofter)
+    Bu, Bv = bases.at_control if at == "control" else bases.data
     P = droplet.control_points
     net = P - P[0, 0]
     su, sv = tensor(Bu[1], net, Bv[0]), tensor(Bu[0], net, Bv[1])  # (3, m, n)
@@ -168,7 +178,7 @@ class NormalDofs:
         m, n = droplet.shape
         polar = droplet.layout == "polar"
         pattern = _pattern(m, n, polar, droplet.physics.pinned)
-        directions, _ = motion_directions(droplet)
+        directions, _ = motion_directions(droplet, at="control")
         weights = np.zeros((m, n, 3))
         weights[..., 0] = 1.0
         if polar:

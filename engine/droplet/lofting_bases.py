@@ -56,6 +56,34 @@ class LoftingBases:
         return self._basis(0, self.sites[0], 1), self._basis(1, self.sites[1], 1)
 
     @cached_property
+    def control_sites(self) -> tuple[np.ndarray, np.ndarray]:
+        """The Greville abscissae of the distinct control points of each direction (m,), (n,): where
+        a control point sits on the surface (The NURBS Book, Eq. 9.32 form; a periodic direction's
+        taken modulo its domain).
+
+        A periodic basis of degree p numbers its functions from (p - 1) / 2 spans before the first
+        data parameter, so control column j is not next to data column j there: at degree 3 it
+        sits one azimuth step before it, at degree 5 two.
+        """
+        out = []
+        for axis in (0, 1):
+            p, U = self.degrees[axis], self.knots[axis]
+            count = self.shape[axis]
+            g = np.array([U[j + 1:j + p + 1].mean() for j in range(count)])
+            if axis == 1 and self.periodic_v:
+                lo, hi = self.domain(1)
+                g = lo + (g - lo) % (hi - lo)
+            out.append(g)
+        return out[0], out[1]
+
+    @cached_property
+    def at_control(self) -> tuple[np.ndarray, np.ndarray]:
+        """(Bu, Bv): values and first derivatives at the control points' Greville abscissae,
+        (2, m, nu) and (2, n, nv): the surface where each control point acts most."""
+        su, sv = self.control_sites
+        return self._basis(0, su, 1), self._basis(1, sv, 1)
+
+    @cached_property
     def apex_v(self) -> np.ndarray:
         """Values and first derivatives (2, APEX_AZIMUTHS, nv) at the azimuths of the apex normal:
         mid-points of APEX_AZIMUTHS equal steps around the v domain."""
