@@ -50,6 +50,14 @@ class QuadratureGrid:
         self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
         v_order = [int(kind == "Sv") for _, kind in kinds]
         self._u = SpanProducts(degree, lofter.knots_u, xu, points_per_span, nu, False, (0, 1))  # values, d/du
+        # pull-back: per u order, the one-hot map that sums the components of each coordinate
+        self._gather = []
+        for order in (0, 1):
+            combine = np.zeros((3, len(kinds)))
+            picked = np.flatnonzero(self._u_order == order)
+            combine[self._coords[picked], picked] = 1.0
+            if picked.size:
+                self._gather.append((order, combine))
         self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order)
 
     def values(self, P: np.ndarray) -> np.ndarray:
@@ -64,16 +72,14 @@ class QuadratureGrid:
         return self._v.forward(stacked)
 
     def pull_back(self, adjoints: np.ndarray) -> np.ndarray:
-        """d(quantity)/dP (nu, nv, 3) from its derivatives by the nodal components (k, Qv, Qu)."""
+        """d(quantity)/dP (nu, nv, 3) from its derivatives by the nodal components (k, Qv, Qu).
+
+        Components of one coordinate and one u order share the u product, so they are summed first.
+        """
         nu, nv = self.shape
         Qu = self.nodes_u.size
-        U = self._v.backward(adjoints)  # (k, nv, Qu)
-        grad = np.zeros((nu, nv, 3))
-        for order in (0, 1):
-            picked = np.flatnonzero(self._u_order == order)
-            if picked.size == 0:
-                continue
-            G = self._u.right_transposed(U[picked].reshape(-1, Qu), order).reshape(picked.size, nv, nu)
-            for k, comp in enumerate(picked):
-                grad[:, :, self._coords[comp]] += G[k].T
-        return grad
+        U = self._v.backward(adjoints).reshape(len(self.components), -1)  # (k, nv Qu)
+        grad = np.zeros((3 * nv, nu))  # rows (coordinate, control column)
+        for order, combine in self._gather:
+            grad += self._u.right_transposed((combine @ U).reshape(3 * nv, Qu), order)
+        return np.ascontiguousarray(grad.reshape(3, nv, nu).transpose(2, 1, 0))
