@@ -57,9 +57,9 @@ class LoftingBases:
 
     @cached_property
     def control_sites(self) -> tuple[np.ndarray, np.ndarray]:
-        """The Greville abscissae of the distinct control points of each direction (m,), (n,): where
-        a control point sits on the surface (The NURBS Book, Eq. 9.32 form; a periodic direction's
-        taken modulo its domain).
+        """The Greville abscissae of the distinct control points of each direction (m,), (n,): the
+        average of the p knots after each basis function's first, where its control point acts
+        most on the surface (a periodic direction's taken modulo its domain).
 
         A periodic basis of degree p numbers its functions from (p - 1) / 2 spans before the first
         data parameter, so control column j is not next to data column j there: at degree 3 it
@@ -69,7 +69,8 @@ class LoftingBases:
         for axis in (0, 1):
             p, U = self.degrees[axis], self.knots[axis]
             count = self.shape[axis]
-            g = np.array([U[j + 1:j + p + 1].mean() for j in range(count)])
+            sums = np.concatenate([[0.0], np.cumsum(U)])
+            g = (sums[p + 1:p + 1 + count] - sums[1:1 + count]) / p  # mean of U[j + 1 .. j + p]
             if axis == 1 and self.periodic_v:
                 lo, hi = self.domain(1)
                 g = lo + (g - lo) % (hi - lo)

@@ -1,4 +1,4 @@
-"""Products with a B-spline basis sampled span by span: the quadrature grids' v stage.
+"""Products with a B-spline basis sampled span by span: the quadrature grids' u and v stages.
 
 A Gauss-Legendre rule puts ng nodes on every knot span, and the p + 1 basis functions that live
 on a span are the same for all its nodes. So the basis matrix B (S ng, n) of one direction is a
@@ -11,7 +11,8 @@ a block needs are a sliding window over the control rows, and
   a window of (p + 1) ng consecutive node rows, for every row away from the ends;
 
 each is one batched matrix product over strided views, without copies (2-2.5x faster than a CSR
-product on a 64 x 64 droplet's volume rule). A periodic direction (folded onto its n distinct
+product on a 64 x 64 droplet's volume rule). ``right`` and ``right_transposed`` are the same
+products from the right, X B^T and Y B, for the u stage, whose samples are rows. A periodic direction (folded onto its n distinct
 control rows) wraps: the forward input gets p rows appended (``pad``), the backward's first p
 rows add the end of A. Rows near the ends take two small dense products. A repeated knot, or
 fewer than 2p spans, falls back to plain dense products. Arrays are component-major:
@@ -26,7 +27,8 @@ from ..nurbs.basis import _ders_basis, _find_span
 
 def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
     """Per knot span: the control indices its basis touches (S, p + 1) and the values and first
-    derivatives of those basis functions at its ng nodes (S, ng, 2, p + 1)."""
+    derivatives of those basis functions at its ng nodes (S, ng, 2, p + 1) (The NURBS Book A2.1
+    for the spans, A2.3 for the derivatives)."""
     n = knots.size - degree - 1
     span = _find_span(degree, knots, n, nodes)
     values = _ders_basis(degree, knots, span, nodes, 1)
