@@ -163,6 +163,11 @@ def _pattern(m: int, n: int, polar: bool, pinned: bool) -> _Pattern:
     return pattern
 
 
+def unknown_numbers(m: int, n: int, polar: bool, pinned: bool) -> np.ndarray:
+    """The unknowns (m, n, 3) each control point of such a grid moves with (-1: none); read-only."""
+    return _pattern(m, n, polar, pinned).unknowns
+
+
 class NormalDofs:
     """The unknowns w of the solver and their map to control-point displacements.
 

@@ -14,13 +14,16 @@ storage and factorised by a banded Cholesky: 48 -> 7.7 ms on a 64 x 64 grid, 293
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import lru_cache
+
 import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..nurbs.quadrature import span_rule
-from .dofs import NormalDofs
+from .dofs import NormalDofs, unknown_numbers
 from .lofting_bases import tensor
 from .model import Droplet
 from .span_products import span_basis
@@ -35,6 +38,66 @@ def _dense(index: np.ndarray, values: np.ndarray, width: int) -> np.ndarray:
     node = np.arange(spans * ng).reshape(spans, ng)
     flat = (np.arange(orders)[:, None] * (spans * ng) + node[:, :, None, None]) * width + index[:, None, None, :]
     return np.bincount(flat.ravel(), values.ravel(), orders * spans * ng * width).reshape(orders, spans * ng, width)
+
+
+@dataclass(frozen=True)
+class _ScatterPlan:
+    """Where the neighbour-table entries of one grid structure go in K (read-only, shared)."""
+    unknowns: np.ndarray
+    partner: np.ndarray
+    first: np.ndarray
+    more: tuple
+    target: "np.ndarray | tuple"
+    banded: bool
+    band: tuple
+    n: int
+
+
+@lru_cache(maxsize=16)
+def _scatter_plan(nu: int, nv: int, degree: int, periodic_v: bool, polar: bool, pinned: bool,
+                  band_entries: int) -> _ScatterPlan:
+    """Which neighbour-table entries reach which entries of K, with which weights.
+
+    An entry (control point, partner) of a moving pair adds to K[alpha, beta] for every unknown
+    alpha of the point and beta of the partner (three for a point of a polar apex ring), times
+    both weights; the weights of the first unknowns are 1, so only the apex ring's entries
+    need them. Kept: the upper triangle as band offsets when the band is small enough, else
+    every entry as (row, column) of a sparse matrix (a band of more than ``band_entries``). It
+    depends on the grid's structure only, so solvers and re-loftings of one kind of grid share it.
+    """
+    width = 2 * degree + 1
+    unknowns = unknown_numbers(nu, nv, polar, pinned)
+    d = np.arange(width) - degree
+    i, j = np.divmod(np.arange(nu * nv), nv)
+    pi, pj = np.broadcast_arrays(i[:, None, None] + d[None, :, None], j[:, None, None] + d[None, None, :])
+    inside = (pi >= 0) & (pi < nu)
+    if periodic_v:
+        pj = pj % nv
+    else:
+        inside &= (pj >= 0) & (pj < nv)
+    partner = np.where(inside, pi * nv + pj, 0).reshape(nu * nv, -1)
+    U = unknowns.reshape(-1, 3)
+    entry = np.flatnonzero(inside.reshape(nu * nv, -1) & (U[:, :1] >= 0) & (U[partner, 0] >= 0))
+    rows, cols = entry // width ** 2, partner.ravel()[entry]
+    a0, b0 = U[rows, 0], U[cols, 0]  # the first unknowns: weight 1
+    several = (U[:, 1:] >= 0).any(axis=1)  # points moving with more than one unknown
+    t = np.flatnonzero(several[rows] | several[cols])
+    pairs = (U[rows[t], :, None] >= 0) & (U[cols[t], None, :] >= 0)
+    pairs[:, 0, 0] = False
+    which, kr, kc = np.nonzero(pairs)  # every other pair of unknowns of those entries
+    t = t[which]
+    a1, b1 = U[rows[t], kr], U[cols[t], kc]
+    n = int(U.max()) + 1
+    bw = int(max(np.abs(a0 - b0).max(), np.abs(a1 - b1).max(initial=0)))
+    banded = (bw + 1) * n <= band_entries
+    keep0, keep1 = (a0 <= b0, a1 <= b1) if banded else (slice(None), slice(None))
+    first = entry[keep0]
+    more = (entry[t][keep1], (3 * rows[t] + kr)[keep1], (3 * cols[t] + kc)[keep1])
+    alpha, beta = np.concatenate([a0[keep0], a1[keep1]]), np.concatenate([b0[keep0], b1[keep1]])
+    target = (bw + alpha - beta) * n + beta if banded else (alpha, beta)
+    for x in (partner, first, *more, *(target if isinstance(target, tuple) else (target,))):
+        x.setflags(write=False)
+    return _ScatterPlan(unknowns, partner, first, more, target, banded, (bw + 1, n), n)
 
 
 class SymmetricBand:
@@ -93,7 +156,12 @@ class MetricAssembler:
         part_v = iv[:, :, None] * width ** 2 + step[None]  # (S, b, d)
         self._slot = np.add.outer(part_u.ravel(), part_v.ravel()).ravel()
         self._unknowns = dofs.unknowns
-        self._scatter_plan(droplet, dofs, width)
+        plan = _scatter_plan(nu, nv, p, bool(lofter.periodic_v), droplet.layout == "polar", droplet.physics.pinned,
+                             _BAND_ENTRIES)
+        if not np.array_equal(plan.unknowns, dofs.unknowns):
+            raise ValueError("dofs: the unknowns are not the grid's standard numbering (dofs.unknown_numbers)")
+        self.banded, self._partner, self._first, self._more = plan.banded, plan.partner, plan.first, plan.more
+        self._target, self._band, self._n = plan.target, plan.band, plan.n
 
     def _stage_factors(self, Nu: np.ndarray, Nv: np.ndarray) -> None:
         """The basis products of both stages (fixed per lofting).
@@ -112,46 +180,6 @@ class MetricAssembler:
         for coefficient, term, a, b in ((0, 0, 0, 0), (1, 1, 1, 1), (2, 1, 0, 0), (3, 2, 0, 1), (3, 3, 1, 0)):
             V[:, coefficient, :, term] = outer(Nv, a, b)
         self._V = V.reshape(self.Sv, 4 * ng, 4 * k * k)
-
-    def _scatter_plan(self, droplet: Droplet, dofs: NormalDofs, width: int) -> None:
-        """Which neighbour-table entries reach which entries of K, with which weights.
-
-        An entry (control point, partner) of a moving pair adds to K[alpha, beta] for every unknown
-        alpha of the point and beta of the partner (three for a point of a polar apex ring), times
-        both weights; the weights of the first unknowns are 1, so only the apex ring's entries
-        need them. Kept: the upper triangle as band offsets when the band is small enough, else
-        every entry as (row, column) of a sparse matrix.
-        """
-        nu, nv = droplet.shape
-        d = np.arange(width) - droplet.degree
-        i, j = np.divmod(np.arange(nu * nv), nv)
-        pi, pj = np.broadcast_arrays(i[:, None, None] + d[None, :, None], j[:, None, None] + d[None, None, :])
-        inside = (pi >= 0) & (pi < nu)
-        if self.lofter.periodic_v:
-            pj = pj % nv
-        else:
-            inside &= (pj >= 0) & (pj < nv)
-        self._partner = np.where(inside, pi * nv + pj, 0).reshape(nu * nv, -1)
-        U = dofs.unknowns.reshape(-1, 3)
-        entry = np.flatnonzero(inside.reshape(nu * nv, -1) & (U[:, :1] >= 0) & (U[self._partner, 0] >= 0))
-        rows, cols = entry // width ** 2, self._partner.ravel()[entry]
-        a0, b0 = U[rows, 0], U[cols, 0]  # the first unknowns: weight 1
-        several = (U[:, 1:] >= 0).any(axis=1)  # points moving with more than one unknown
-        t = np.flatnonzero(several[rows] | several[cols])
-        pairs = (U[rows[t], :, None] >= 0) & (U[cols[t], None, :] >= 0)
-        pairs[:, 0, 0] = False
-        which, kr, kc = np.nonzero(pairs)  # every other pair of unknowns of those entries
-        t = t[which]
-        a1, b1 = U[rows[t], kr], U[cols[t], kc]
-        n = int(U.max()) + 1
-        bw = int(max(np.abs(a0 - b0).max(), np.abs(a1 - b1).max(initial=0)))
-        self.banded = (bw + 1) * n <= _BAND_ENTRIES
-        keep0, keep1 = (a0 <= b0, a1 <= b1) if self.banded else (slice(None), slice(None))
-        self._first = entry[keep0]
-        self._more = (entry[t][keep1], (3 * rows[t] + kr)[keep1], (3 * cols[t] + kc)[keep1])
-        alpha, beta = np.concatenate([a0[keep0], a1[keep1]]), np.concatenate([b0[keep0], b1[keep1]])
-        self._target = (bw + alpha - beta) * n + beta if self.banded else (alpha, beta)
-        self._band, self._n = (bw + 1, n), n
 
     def fits(self, droplet: Droplet, dofs: NormalDofs) -> bool:
         return droplet.lofter is self.lofter and np.array_equal(dofs.unknowns, self._unknowns)
