@@ -21,8 +21,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..geometry.fundamental_forms import cross, normalize, tangent_frame, unit
-from .lofting_bases import lofting_bases, tensor
 from ..nurbs.validation import check_choice
+from .lofting_bases import lofting_bases, tensor
 from .model import Droplet
 
 
