@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from engine.cli.relax import random_bumps
 from engine.droplet import diagnose, make_solver, quartic_dome, spherical_cap
 from reference_solutions import free_cap_minimiser, young_laplace_free
 
@@ -89,3 +90,20 @@ def test_ten_thousand_steps_stay_finite_and_keep_the_volume():
 def test_free_line_on_the_square_grid_is_refused_clearly():
     with pytest.raises(ValueError, match="polar grid"):
         make_solver(quartic_dome(10, contact_line="free"))
+
+
+def test_free_line_recedes_from_a_start_that_dips_below_the_substrate():
+    """A 30-degree cap whose bumps leave its spline 1.1 % of a spacing below z = 0 next to the line,
+    Young angle 140: the line must recede to the 140-degree cap. Every trial step deepened that dip
+    a little, and a dip was never allowed to deepen, so this used to stop after one step."""
+    drop = random_bumps(spherical_cap(12, volume=1.0, contact_angle=30.0, contact_line="free",
+                                      young_angle=140.0), 0.03, 2)
+    solver = make_solver(drop)
+    assert solver.eval.lowest_z < 0  # the start does dip below the substrate
+    solver.run()
+    assert solver.converged, solver.message
+    d = solver.diagnostics
+    ref = free_cap_minimiser(1.0, 140.0)
+    assert abs(d.energy - ref["E"]) <= 1e-4 * abs(ref["E"])
+    assert abs(d.contact_angle_deg["mean"] - 140.0) < 0.2
+    assert solver.eval.lowest_z > 0

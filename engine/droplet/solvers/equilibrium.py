@@ -37,6 +37,7 @@ _FINAL_QUALITY = 0.03    # at convergence points must be this close to their tar
 _FINAL_RESAMPLES = 4
 _ROUNDING = 4e-15         # relative energy change the line search can still resolve (~20 eps)
 _BELOW_FRACTION = 0.01   # the surface may dip this fraction of the spacing below z = 0 (spline wiggle)
+_DIP_RATE = 0.1          # a dip already beyond that may deepen by this fraction of the largest motion
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 
@@ -164,8 +165,12 @@ class EquilibriumSolver(Stepper):
                 self._finish(True, f"converged to rounding: residual {residual:.1e} (tol {self.tol:.0e}) predicts "
                                    "an energy decrease below what double precision resolves")
         elif status == "below":
-            self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
-                                "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
+            if self.state.physics.pinned:
+                self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
+                                    "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
+            else:
+                self._finish(False, "stopped: every step would push the liquid surface further below the "
+                                    f"substrate (lowest point z = {self.eval.lowest_z:.2e}); try a finer grid")
         elif status == "stuck":
             self._finish(residual < 1e3 * self.tol,
                          f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
@@ -199,8 +204,11 @@ class EquilibriumSolver(Stepper):
             self.lbfgs.clear()
             return residual, "retry"
         Dp = self.dofs.displacement(p, self.P.shape)
-        step = min(1.0, _STEP_FRACTION * self.spacing / max(np.abs(p).max(), 1e-300))
+        reach = max(np.abs(p).max(), 1e-300)  # the largest control-point motion of a full step
+        step = min(1.0, _STEP_FRACTION * self.spacing / reach)
         below = False
+        # a dip beyond the allowance (a perturbed start's spline wiggle) may deepen a little with the
+        # motion, so that the step that removes it can be taken; sinking as fast as the points move cannot
         floor = min(-_BELOW_FRACTION * self.spacing, self.eval.lowest_z)
         target = self.state.physics.volume
         for _ in range(_MAX_HALVINGS):
@@ -210,7 +218,7 @@ class EquilibriumSolver(Stepper):
             if np.isfinite(t):
                 P = moved + t * self.D
                 trial = self.model.evaluate(P, self.state.physics, gradient=False, restored=restored)
-                if trial.lowest_z < floor:  # the liquid would sink into the substrate
+                if trial.lowest_z < floor - _DIP_RATE * step * reach:  # the liquid would sink into the substrate
                     below = True
                     step *= 0.5
                     continue
