@@ -107,3 +107,30 @@ def test_free_line_recedes_from_a_start_that_dips_below_the_substrate():
     assert abs(d.energy - ref["E"]) <= 1e-4 * abs(ref["E"])
     assert abs(d.contact_angle_deg["mean"] - 140.0) < 0.2
     assert solver.eval.lowest_z > 0
+
+
+def test_a_stationary_point_off_the_young_angle_is_not_reported_as_converged(monkeypatch):
+    """A free line's equilibrium has theta = theta_Y. A 60-degree cap is one for theta_Y = 60 and
+    far from one for theta_Y = 90: if the iteration stops there (as on a contact line that has
+    collapsed to a point), the solver must say so instead of reporting convergence."""
+    from engine.droplet.solvers.equilibrium import EquilibriumSolver
+    cap = spherical_cap(16, volume=1.0, contact_angle=60.0, contact_line="free", young_angle=60.0)
+    assert make_solver(cap)._young_mismatch() < 0.05  # the closed-form cap meets Young's condition
+    wrong = make_solver(cap.with_physics(young_angle=90.0))
+    assert abs(wrong._young_mismatch() - 30.0) < 0.05
+    monkeypatch.setattr(EquilibriumSolver, "_iterate", lambda self: (0.0, "converged"))
+    wrong.step()
+    assert wrong.done and not wrong.converged
+    assert "Young angle" in wrong.message
+
+
+def test_a_start_below_the_substrate_stops_with_a_message_that_says_so():
+    """Bumps on a flat 15-degree cap push data points 0.03 below z = 0: the solver must not make it
+    worse, and it must say that the start is the problem (not the grid, not a pinned line)."""
+    drop = random_bumps(spherical_cap(32, volume=1.0, contact_angle=15.0, contact_line="free",
+                                      young_angle=165.0), 0.05, 3)
+    assert drop.points[..., 2].min() < -0.02
+    solver = make_solver(drop).run()
+    assert solver.done and not solver.converged
+    assert "below the substrate" in solver.message and "start from a shape above" in solver.message
+    assert abs(solver.diagnostics.volume_rel_error) < 1e-9

@@ -38,6 +38,7 @@ _FINAL_RESAMPLES = 4
 _ROUNDING = 4e-15         # relative energy change the line search can still resolve (~20 eps)
 _BELOW_FRACTION = 0.01   # the surface may dip this fraction of the spacing below z = 0 (spline wiggle)
 _DIP_RATE = 0.1          # a dip already beyond that may deepen by this fraction of the largest motion
+_YOUNG_MISMATCH_DEG = 10.0  # a free line converged this far off the Young angle is no equilibrium
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 
@@ -159,18 +160,27 @@ class EquilibriumSolver(Stepper):
                 self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
                 if not self._try_resample():
                     self._final_resamples = _FINAL_RESAMPLES  # this grid beats its redistribution: keep it
+            elif (off := self._young_mismatch()) > _YOUNG_MISMATCH_DEG:
+                self._finish(False, f"stopped at a stationary point that is no equilibrium: the contact angle is "
+                                    f"{off:.0f} deg off the Young angle on the free line (the line has collapsed "
+                                    "or folded); start from a smoother shape")
             elif status == "converged":
                 self._finish(True, f"converged: residual {residual:.1e} < tol {self.tol:.0e}")
             else:
                 self._finish(True, f"converged to rounding: residual {residual:.1e} (tol {self.tol:.0e}) predicts "
                                    "an energy decrease below what double precision resolves")
         elif status == "below":
+            lowest = self.eval.lowest_z
             if self.state.physics.pinned:
                 self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
                                     "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
+            elif lowest < -_BELOW_FRACTION * self.spacing:
+                self._finish(False, f"stopped: the liquid surface lies below the substrate (lowest point z = "
+                                    f"{lowest:.2e}) and every step would push it further down; start from a "
+                                    "shape above the substrate (smaller perturbations of a flat drop)")
             else:
-                self._finish(False, "stopped: every step would push the liquid surface further below the "
-                                    f"substrate (lowest point z = {self.eval.lowest_z:.2e}); try a finer grid")
+                self._finish(False, "stopped: every step would push the liquid surface below the substrate "
+                                    f"(lowest point z = {lowest:.2e}); try a finer grid")
         elif status == "stuck":
             self._finish(residual < 1e3 * self.tol,
                          f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
@@ -267,6 +277,20 @@ class EquilibriumSolver(Stepper):
         self.rejected_resamples += 1  # wait until the grid is twice as drifted as now before trying again
         self._resample_quality = 2.0 * max(self._resample_quality, grid_quality(self.state))
         return False
+
+    def _young_mismatch(self) -> float:
+        """Largest |theta - theta_Y| (degrees) at the contact-line data points of a free line, 0 if pinned.
+
+        A free line's equilibrium satisfies Young's condition, theta = theta_Y, to the grid's accuracy
+        (hundredths of a degree on 12 x 12 and up); a stationary point far from it is a degenerate
+        discretisation - a contact line that collapsed to a point or folded under the drop.
+        """
+        physics = self.state.physics
+        if physics.pinned or self.state.layout != "polar":
+            return 0.0
+        line = self.state.points[-1]
+        young = np.degrees(np.arccos(np.clip(physics.cos_young(line[:, 0], line[:, 1]), -1.0, 1.0)))
+        return float(np.abs(np.degrees(self._contact_angles()) - young).max())
 
     def _energy_volume(self) -> tuple[float, float]:
         return self.eval.energy, self.eval.volume
