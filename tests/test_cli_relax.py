@@ -93,6 +93,10 @@ def test_seed_method_runs_from_the_command_line():
     (["--contact-line", "free", "--volume", "1", "--method", "seed"], "pinned"),
     (["--contact-line", "free", "--volume", "1", "--tol", "2"], "tol"),
     (["--contact-line", "free", "--volume", "abc"], "volume"),
+    (["--contact-line", "free", "--volume", "1", "--tol", "0"], "tol"),  # 0 is not "the default"
+    (["--contact-line", "free", "--volume", "1", "--max-steps", "0"], "max_steps"),
+    (["--contact-line", "free", "--volume", "1", "--perturb", "0.05", "--seed", "-3"], "seed"),
+    (["--shape", "dome", "--contact-line", "pinned", "--volume", "1", "--base-radius", "0"], "base-radius"),
 ])
 def test_invalid_arguments_exit_non_zero_with_one_clear_line(args, word):
     proc = relax(*args, check=False)

@@ -52,7 +52,7 @@ def build_droplet(args: argparse.Namespace):
                              contact_line=args.contact_line, young_angle=args.young_angle,
                              gravity=args.gravity)
     else:
-        drop = quartic_dome(args.grid, args.degree, half_width=args.base_radius or 1.0, volume=args.volume,
+        drop = quartic_dome(args.grid, args.degree, half_width=1.0 if args.base_radius is None else args.base_radius, volume=args.volume,
                             contact_line=args.contact_line, young_angle=args.young_angle, gravity=args.gravity)
     if args.perturb:
         drop = random_bumps(drop, args.perturb, args.seed)
@@ -99,9 +99,15 @@ def write_history(path: str, solver) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.grid is not None and not 6 <= args.grid <= 256:
         raise ValueError(f"--grid must be an integer from 6 to 256, got {args.grid}")
+    if args.seed < 0:
+        raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.base_radius is not None and not (math.isfinite(args.base_radius) and args.base_radius > 0):
+        raise ValueError(f"--base-radius must be a finite number > 0 (the cap's base radius, the dome's half "
+                         f"width), got {args.base_radius}")
     seed_method = args.method == "seed"
-    options = {"max_steps": args.max_steps or (20000 if seed_method else 500),
-               "tol": args.tol or (1e-4 if seed_method else 1e-7)}
+    # `is None`, not `or`: an explicit 0 is checked by the solver, not replaced by the default
+    options = {"max_steps": (20000 if seed_method else 500) if args.max_steps is None else args.max_steps,
+               "tol": (1e-4 if seed_method else 1e-7) if args.tol is None else args.tol}
     drop = build_droplet(args)
     t0 = time.perf_counter()
     solver = make_solver(drop, args.method, **options)
