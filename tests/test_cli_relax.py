@@ -97,6 +97,8 @@ def test_seed_method_runs_from_the_command_line():
     (["--contact-line", "free", "--volume", "1", "--max-steps", "0"], "max_steps"),
     (["--contact-line", "free", "--volume", "1", "--perturb", "0.05", "--seed", "-3"], "seed"),
     (["--shape", "dome", "--contact-line", "pinned", "--volume", "1", "--base-radius", "0"], "base-radius"),
+    (["--contact-line", "pinned", "--volume", "1", "--history", "/nonexistent/folder/h.csv"], "--history"),
+    (["--contact-line", "pinned", "--volume", "1", "--perturb", "10"], "--perturb"),
 ])
 def test_invalid_arguments_exit_non_zero_with_one_clear_line(args, word):
     proc = relax(*args, check=False)

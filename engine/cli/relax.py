@@ -9,6 +9,7 @@ import argparse
 import csv
 import json
 import math
+import os
 import sys
 import time
 
@@ -55,7 +56,10 @@ def build_droplet(args: argparse.Namespace):
         drop = quartic_dome(args.grid, args.degree, half_width=1.0 if args.base_radius is None else args.base_radius, volume=args.volume,
                             contact_line=args.contact_line, young_angle=args.young_angle, gravity=args.gravity)
     if args.perturb:
-        drop = random_bumps(drop, args.perturb, args.seed)
+        try:
+            drop = random_bumps(drop, args.perturb, args.seed)
+        except ValueError as exc:
+            raise ValueError(f"--perturb: {exc}") from None
     return drop
 
 
@@ -101,6 +105,8 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--grid must be an integer from 6 to 256, got {args.grid}")
     if args.seed < 0:
         raise ValueError(f"--seed must be an integer >= 0, got {args.seed}")
+    if args.history and not os.path.isdir(os.path.dirname(os.path.abspath(args.history))):
+        raise ValueError(f"--history: the folder of {args.history!r} does not exist")
     if args.base_radius is not None and not (math.isfinite(args.base_radius) and args.base_radius > 0):
         raise ValueError(f"--base-radius must be a finite number > 0 (the cap's base radius, the dome's half "
                          f"width), got {args.base_radius}")
@@ -119,7 +125,10 @@ def run(args: argparse.Namespace) -> int:
               "try a finer grid or a smaller perturbation", file=sys.stderr)
         return 3
     if args.history:
-        write_history(args.history, solver)
+        try:
+            write_history(args.history, solver)
+        except OSError as exc:
+            raise ValueError(f"--history: cannot write {args.history!r}: {exc.strerror}") from None
     if args.json:
         print(json.dumps(result))
     else:
