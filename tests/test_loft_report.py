@@ -102,3 +102,9 @@ def test_cli_selected_cases_and_errors(capsys):
         main(["loft-table", "--grid", "seventeen"])
     assert exit_info.value.code == 2
     assert "--grid" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exit_info:  # far too large: refused before anything is allocated
+        main(["loft-table", "--grid", "100000x100000"])
+    assert exit_info.value.code == 2
+    assert "--grid" in capsys.readouterr().err
+    assert main(["loft-table", "--grid", "17x16", "--samples", "100000", "100000"]) == 2
+    assert "--samples" in capsys.readouterr().err

@@ -10,6 +10,9 @@ import argparse
 
 from ..loft.report import DEFAULT_CASES, DEFAULT_SAMPLES, format_table, loft_table
 
+MAX_SIDE = 1000  # a 1000 x 1000 grid already takes seconds and ~100 MB per array
+MAX_SAMPLES = 4096
+
 
 def _grid(text: str) -> tuple[int, int]:
     try:
@@ -17,8 +20,8 @@ def _grid(text: str) -> tuple[int, int]:
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"--grid must look like ROWSxCOLUMNS (e.g. 33x32), got {text!r}") from None
-    if rows < 4 or columns < 4:
-        raise argparse.ArgumentTypeError(f"--grid needs at least 4 rows and 4 columns, got {text!r}")
+    if not (4 <= rows <= MAX_SIDE and 4 <= columns <= MAX_SIDE):
+        raise argparse.ArgumentTypeError(f"--grid needs 4 to {MAX_SIDE} rows and columns, got {text!r}")
     return rows, columns
 
 
@@ -58,8 +61,8 @@ def run(args) -> int:
     cases = cases_from(args)
     if not cases:
         raise ValueError("--degree must be at most min(rows, columns) - 1 for at least one --grid")
-    if min(args.samples) < 2:
-        raise ValueError(f"--samples must be two integers >= 2, got {args.samples}")
+    if min(args.samples) < 2 or max(args.samples) > MAX_SAMPLES:
+        raise ValueError(f"--samples must be two integers from 2 to {MAX_SAMPLES}, got {args.samples}")
     print("Hemisphere of radius 1 lofted through the polar grid (apex row collapsed, azimuth periodic)")
     print(format_table(loft_table(cases, tuple(args.samples))))
     return 0
