@@ -200,6 +200,17 @@ def test_bad_droplet_parameters(bad, word):
         spherical_cap(**bad)
 
 
+@pytest.mark.parametrize("bad, word", [
+    (dict(max_steps=0), "max_steps"), (dict(tol=0.0), "tol"), (dict(memory=0), "memory"),
+    (dict(memory=2.5), "memory"), (dict(points_per_span=2.5), "points_per_span"),
+    (dict(points_per_span="x"), "points_per_span"), (dict(method="fast"), "method"),
+])
+def test_bad_solver_options(bad, word):
+    from engine.droplet import make_solver
+    with pytest.raises(ValueError, match=word):
+        make_solver(spherical_cap(8, volume=1.0), **bad)
+
+
 def test_grid_indices_and_vertices_of_the_control_grid():
     from engine.droplet import control_grid_vertices, grid_indices
     drop = spherical_cap(8)

@@ -116,9 +116,10 @@ class EnergyModel:
         p = droplet.degree
         self.layout = droplet.layout
         self.shape = droplet.shape
+        if points_per_span is not None and (not isinstance(points_per_span, (int, np.integer))
+                                            or isinstance(points_per_span, bool) or not 1 <= points_per_span <= 20):
+            raise ValueError(f"points_per_span must be an integer from 1 to 20, got {points_per_span!r}")
         ng = max(2, p) if points_per_span is None else int(points_per_span)
-        if ng < 1:
-            raise ValueError(f"points_per_span must be an integer >= 1, got {points_per_span}")
         nu, nv = self.shape
         exact = volume_points_per_span(p)
         self.area_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS)
