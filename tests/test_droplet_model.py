@@ -211,6 +211,14 @@ def test_bad_solver_options(bad, word):
         make_solver(spherical_cap(8, volume=1.0), **bad)
 
 
+@pytest.mark.parametrize("bad, word", [(dict(patience=0), "patience"), (dict(patience=2.5), "patience"),
+                                       (dict(driver="x"), "driver")])
+def test_bad_seed_method_options(bad, word):
+    from engine.droplet import make_solver
+    with pytest.raises(ValueError, match=word):
+        make_solver(spherical_cap(8, volume=1.0), method="seed", **bad)
+
+
 def test_grid_indices_and_vertices_of_the_control_grid():
     from engine.droplet import control_grid_vertices, grid_indices
     drop = spherical_cap(8)

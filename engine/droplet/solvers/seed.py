@@ -46,6 +46,9 @@ class SeedSolver(Stepper):
                              "use contact_line='pinned' or method 'default'")
         if driver not in DRIVERS:
             raise ValueError(f"driver must be one of {', '.join(map(repr, DRIVERS))}, got {driver!r}")
+        if not isinstance(patience, (int, np.integer)) or isinstance(patience, bool) or patience < 1:
+            raise ValueError(f"patience must be an integer >= 1 (steps without a falling curvature spread), "
+                             f"got {patience!r}")
         super().__init__(droplet, max_steps, tol)
         self.driver = driver
         self.patience = int(patience)
