@@ -211,6 +211,19 @@ def test_bad_solver_options(bad, word):
         make_solver(spherical_cap(8, volume=1.0), **bad)
 
 
+@pytest.mark.parametrize("call, word", [
+    (lambda d: move_selected(d, [(1, 0)], [0.1, 0.2]), "amplitudes"),  # two amplitudes for one point
+    (lambda d: move_selected(d, [(20, 0)], 0.1), "indices"),
+    (lambda d: random_perturbation(d, 0.05, seed=-1), "seed"),
+    (lambda d: random_perturbation(d, 0.05, count=0), "count"),
+    (lambda d: bump_perturbation(d, 0.05, 0.0), "width"),
+    (lambda d: bump_perturbation(d, 5.0, 0.3), "amplitude"),
+])
+def test_bad_perturbation_arguments(call, word):
+    with pytest.raises(ValueError, match=word):
+        call(spherical_cap(12, volume=1.0))
+
+
 @pytest.mark.parametrize("bad, word", [(dict(patience=0), "patience"), (dict(patience=2.5), "patience"),
                                        (dict(driver="x"), "driver")])
 def test_bad_seed_method_options(bad, word):

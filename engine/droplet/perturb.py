@@ -38,7 +38,10 @@ def move_selected(droplet: Droplet, indices, amplitudes) -> Droplet:
     m, n = droplet.shape
     if idx.size and (idx[:, 0].min() < 0 or idx[:, 0].max() >= m or idx[:, 1].min() < 0 or idx[:, 1].max() >= n):
         raise ValueError(f"indices must be (i, j) pairs with 0 <= i < {m} and 0 <= j < {n}")
-    amp = np.broadcast_to(finite_array(amplitudes, "amplitudes"), (len(idx),))
+    amp = finite_array(amplitudes, "amplitudes")
+    if amp.ndim > 1 or amp.size not in (1, len(idx)):
+        raise ValueError(f"amplitudes must be one number or one per index ({len(idx)}), got shape {amp.shape}")
+    amp = np.broadcast_to(amp.reshape(-1), (len(idx),))
     field = np.zeros(droplet.shape)
     np.add.at(field, (idx[:, 0], idx[:, 1]), amp)
     return move_points(droplet, field)
@@ -55,6 +58,8 @@ def _check_amplitude(amplitude: float, droplet: Droplet) -> float:
 def random_perturbation(droplet: Droplet, amplitude: float, count: int | None = None, seed: int = 0) -> Droplet:
     """Move ``count`` random movable points (all of them by default) by uniform(-amp, amp) along the normal."""
     amplitude = _check_amplitude(amplitude, droplet)
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
     rng = np.random.default_rng(seed)
     _, movable = motion_directions(droplet)
     candidates = np.flatnonzero(movable.ravel())
