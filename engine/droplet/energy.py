@@ -29,6 +29,7 @@ import numpy as np
 from ..geometry.fundamental_forms import cross
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
+from ..nurbs.validation import check_integer
 from .model import Droplet, Physics
 from .nodal import QuadratureGrid
 from .volume_polynomial import VOLUME_COMPONENTS, Restored, VolumeCubic, solve_cubic_nearest
@@ -116,10 +117,7 @@ class EnergyModel:
         p = droplet.degree
         self.layout = droplet.layout
         self.shape = droplet.shape
-        if points_per_span is not None and (not isinstance(points_per_span, (int, np.integer))
-                                            or isinstance(points_per_span, bool) or not 1 <= points_per_span <= 20):
-            raise ValueError(f"points_per_span must be an integer from 1 to 20, got {points_per_span!r}")
-        ng = max(2, p) if points_per_span is None else int(points_per_span)
+        ng = max(2, p) if points_per_span is None else check_integer(points_per_span, "points_per_span", 1, 20)
         nu, nv = self.shape
         exact = volume_points_per_span(p)
         self.area_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS)

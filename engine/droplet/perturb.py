@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..nurbs.validation import check_degree, finite_array
+from ..nurbs.validation import check_integer, finite_array
 from .dofs import motion_directions
 from .model import Droplet
 
@@ -58,15 +58,13 @@ def _check_amplitude(amplitude: float, droplet: Droplet) -> float:
 def random_perturbation(droplet: Droplet, amplitude: float, count: int | None = None, seed: int = 0) -> Droplet:
     """Move ``count`` random movable points (all of them by default) by uniform(-amp, amp) along the normal."""
     amplitude = _check_amplitude(amplitude, droplet)
-    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
-        raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(check_integer(seed, "seed", 0))
     _, movable = motion_directions(droplet)
     candidates = np.flatnonzero(movable.ravel())
     if count is None:
         chosen = candidates
     else:
-        count = check_degree(count, "count", minimum=1)
+        count = check_integer(count, "count", 1)
         chosen = rng.choice(candidates, size=min(count, candidates.size), replace=False)
     field = np.zeros(droplet.shape)
     field.ravel()[chosen] = rng.uniform(-amplitude, amplitude, size=chosen.size)

@@ -11,13 +11,19 @@ import numbers
 import numpy as np
 
 
+def check_integer(value, name: str, minimum: int = 0, maximum: int | None = None) -> int:
+    """Return ``value`` as an int, or raise naming ``name`` and the allowed range (bools are refused)."""
+    allowed = f">= {minimum}" if maximum is None else f"from {minimum} to {maximum}"
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be an integer {allowed}, got {value!r}")
+    if value < minimum or (maximum is not None and value > maximum):
+        raise ValueError(f"{name} must be an integer {allowed}, got {value}")
+    return int(value)
+
+
 def check_degree(degree, name: str = "degree", minimum: int = 1) -> int:
     """Return ``degree`` as an int, or raise if it is not an integer >= ``minimum``."""
-    if isinstance(degree, bool) or not isinstance(degree, numbers.Integral):
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {degree!r}")
-    if degree < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {degree}")
-    return int(degree)
+    return check_integer(degree, name, minimum)
 
 
 def check_order(order, name: str = "order") -> int:

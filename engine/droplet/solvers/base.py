@@ -13,6 +13,7 @@ from typing import Callable
 
 import numpy as np
 
+from ...nurbs.validation import check_integer
 from ..diagnostics import Diagnostics, contact_angles_at_points, diagnose
 from ..model import Droplet
 
@@ -38,8 +39,7 @@ class Stepper:
     method = "base"
 
     def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7):
-        if not isinstance(max_steps, (int, np.integer)) or isinstance(max_steps, bool) or max_steps < 1:
-            raise ValueError(f"max_steps must be an integer >= 1, got {max_steps!r}")
+        max_steps = check_integer(max_steps, "max_steps", 1)
         if not np.isfinite(tol) or not 0 < tol < 1:
             raise ValueError(f"tol must lie in (0, 1), got {tol}")
         self.initial = droplet

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ...nurbs.validation import check_integer
 from ..dofs import NormalDofs, flatten_apex_ring
 from ..energy import EnergyModel, Evaluation
 from ..model import Droplet
@@ -60,9 +61,7 @@ class EquilibriumSolver(Stepper):
             raise ValueError("contact_line: a free contact line needs the polar grid (shape 'cap'); the square "
                              "grid's four corners would stay on the line as singular points")
         super().__init__(droplet, max_steps, tol)
-        if not isinstance(memory, (int, np.integer)) or isinstance(memory, bool) or not 1 <= memory <= 100:
-            raise ValueError(f"memory must be an integer from 1 to 100 (L-BFGS pairs kept), got {memory!r}")
-        self.memory = int(memory)
+        self.memory = check_integer(memory, "memory", 1, 100)  # L-BFGS pairs kept
         self.points_per_span = points_per_span
         self.rebases = 0
         self.resamples = 0

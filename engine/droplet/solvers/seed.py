@@ -24,6 +24,7 @@ import numpy as np
 
 from ...geometry.fundamental_forms import curvature_from_derivatives, unit
 from ...nurbs.basis import basis_matrices
+from ...nurbs.validation import check_integer
 from ..dofs import motion_directions
 from ..energy import EnergyModel, solve_cubic_nearest
 from ..model import Droplet
@@ -46,12 +47,10 @@ class SeedSolver(Stepper):
                              "use contact_line='pinned' or method 'default'")
         if driver not in DRIVERS:
             raise ValueError(f"driver must be one of {', '.join(map(repr, DRIVERS))}, got {driver!r}")
-        if not isinstance(patience, (int, np.integer)) or isinstance(patience, bool) or patience < 1:
-            raise ValueError(f"patience must be an integer >= 1 (steps without a falling curvature spread), "
-                             f"got {patience!r}")
+        patience = check_integer(patience, "patience", 1)  # steps without a falling curvature spread
         super().__init__(droplet, max_steps, tol)
         self.driver = driver
-        self.patience = int(patience)
+        self.patience = patience
         self.model = EnergyModel(droplet)
         lofter = droplet.lofter
         u, v = lofter.sites
