@@ -134,3 +134,27 @@ def test_a_start_below_the_substrate_stops_with_a_message_that_says_so():
     assert solver.done and not solver.converged
     assert "below the substrate" in solver.message and "start from a shape above" in solver.message
     assert abs(solver.diagnostics.volume_rel_error) < 1e-9
+
+
+def test_a_drop_pulled_off_the_substrate_stops_with_a_message_and_finite_numbers(monkeypatch):
+    """G = -2 pulls a free drop of volume 2 away from the substrate: it has no equilibrium there, its
+    contact line shrinks to a point and the drop stretches. The solver must stop and say so (it used
+    to run to max_steps), and no diagnostic may be NaN or infinite (the pinched nodes had H = inf)."""
+    drop = random_bumps(spherical_cap(20, volume=2.0, contact_line="free", young_angle=90.0, gravity=-2.0), 0.03, 1)
+    solver = make_solver(drop).run()
+    assert solver.done and not solver.converged and solver.steps < 100
+    assert "detaches" in solver.message
+    d = solver.diagnostics.as_dict()
+    flat = [v for v in d.values() if isinstance(v, float)]
+    flat += [x for v in d.values() if isinstance(v, dict) for x in v.values()]
+    assert all(math.isfinite(x) for x in flat), d
+    assert abs(solver.diagnostics.volume_rel_error) < 1e-9
+    # left to stretch, the neck pinches: the diagnostics of that shape must still be finite numbers
+    from engine.droplet.solvers.equilibrium import EquilibriumSolver
+    monkeypatch.setattr(EquilibriumSolver, "_line_collapsed", lambda self: False)
+    stretched = make_solver(drop, max_steps=3000).run()  # about 3 s: the pinch takes that long
+    assert "detach" in stretched.message  # the max_steps message says why, for G < 0
+    d = stretched.diagnostics.as_dict()
+    flat = [v for v in d.values() if isinstance(v, float)]
+    flat += [x for v in d.values() if isinstance(v, dict) for x in v.values()]
+    assert all(math.isfinite(x) for x in flat), d

@@ -160,12 +160,15 @@ def diagnose(droplet: Droplet) -> Diagnostics:
     curv = surface.curvature_grid(grid.nodes_u, grid.nodes_v)
     d = surface.derivatives_grid(grid.nodes_u, grid.nodes_v, 1)
     dA = np.linalg.norm(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]), axis=-1) * grid.W.T
-    H = curv.mean
-    H_mean = float(np.sum(H * dA) / np.sum(dA))
-    H_std = float(np.sqrt(np.sum((H - H_mean) ** 2 * dA) / np.sum(dA)))
-    z = d[..., 0, 0, 2]
+    # a node where the surface pinches or folds has no finite curvature: it carries no area in exact
+    # arithmetic, so the statistics skip it (the residuals of such a shape are large anyway)
+    regular = np.isfinite(curv.mean) & np.isfinite(dA)
+    H, dA, z = curv.mean[regular], dA[regular], d[..., 0, 0, 2][regular]
+    total = max(float(np.sum(dA)), 1e-300)
+    H_mean = float(np.sum(H * dA) / total)
+    H_std = float(np.sqrt(np.sum((H - H_mean) ** 2 * dA) / total))
     lap = 2.0 * H + physics.gravity * z
-    pressure = float(np.sum(lap * dA) / np.sum(dA))
+    pressure = float(np.sum(lap * dA) / total)
     resid = (lap - pressure) / max(abs(pressure), 1e-300)
     return Diagnostics(
         volume=ev.volume, target_volume=target, volume_rel_error=(ev.volume - target) / target,
@@ -173,5 +176,5 @@ def diagnose(droplet: Droplet) -> Diagnostics:
         gravity_energy=ev.gravity_term, apex_height=_apex_height(surface),
         base_radius=_stats(radius, ds), contact_angle_deg=_stats(angles, ds),
         mean_curvature={"mean": H_mean, "cv": H_std / abs(H_mean) if H_mean else float("inf")},
-        young_laplace={"pressure": pressure, "rms": float(np.sqrt(np.sum(resid ** 2 * dA) / np.sum(dA))),
-                       "max": float(np.abs(resid).max())})
+        young_laplace={"pressure": pressure, "rms": float(np.sqrt(np.sum(resid ** 2 * dA) / total)),
+                       "max": float(np.abs(resid).max(initial=0.0))})

@@ -64,7 +64,9 @@ class Stepper:
         self.steps += 1
         self._diagnostics = None
         if self.steps >= self.max_steps and not self.done:
-            self._finish(False, f"stopped after max_steps = {self.max_steps} steps without converging")
+            hint = ("; with G < 0 (gravity pulling away from the substrate) a drop this large may have no "
+                    "equilibrium: it stretches and would detach") if self.state.physics.gravity < 0 else ""
+            self._finish(False, f"stopped after max_steps = {self.max_steps} steps without converging{hint}")
         self.wall_s += time.perf_counter() - t0
         record = self._record(residual)
         self.history.append(record)

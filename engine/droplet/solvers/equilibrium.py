@@ -40,6 +40,7 @@ _ROUNDING = 4e-15         # relative energy change the line search can still res
 _BELOW_FRACTION = 0.01   # the surface may dip this fraction of the spacing below z = 0 (spline wiggle)
 _DIP_RATE = 0.1          # a dip already beyond that may deepen by this fraction of the largest motion
 _YOUNG_MISMATCH_DEG = 10.0  # a free line converged this far off the Young angle is no equilibrium
+_COLLAPSED_LINE = 1e-3   # a free line whose radius is this fraction of the drop's height has detached
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 
@@ -76,6 +77,7 @@ class EquilibriumSolver(Stepper):
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
+        self._start_dips = self.eval.lowest_z < -_BELOW_FRACTION * self.spacing  # below the substrate already
         self.start = self._record(float("nan"))
 
     # -------------------------------------------------------------- state
@@ -156,6 +158,7 @@ class EquilibriumSolver(Stepper):
     # -------------------------------------------------------------- quasi-Newton
     def _advance(self) -> float:
         residual, status = self._iterate()
+        physics = self.state.physics
         if status in ("converged", "rounding"):
             if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
                 self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
@@ -172,21 +175,32 @@ class EquilibriumSolver(Stepper):
                                    "an energy decrease below what double precision resolves")
         elif status == "below":
             lowest = self.eval.lowest_z
-            if self.state.physics.pinned:
-                self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
-                                    "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
-            elif lowest < -_BELOW_FRACTION * self.spacing:
+            if self._start_dips:
                 self._finish(False, f"stopped: the liquid surface lies below the substrate (lowest point z = "
                                     f"{lowest:.2e}) and every step would push it further down; start from a "
                                     "shape above the substrate (smaller perturbations of a flat drop)")
+            elif physics.gravity < 0:
+                self._finish(False, f"stopped: the surface is pulled into the substrate next to the line (lowest "
+                                    f"point z = {lowest:.2e}): with G < 0 a drop this large may have no "
+                                    "equilibrium (it would detach); try a smaller volume or |G|")
+            elif physics.pinned:
+                self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
+                                    "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
             else:
                 self._finish(False, "stopped: every step would push the liquid surface below the substrate "
                                     f"(lowest point z = {lowest:.2e}); try a finer grid")
         elif status == "stuck":
+            hint = ("; a Young angle field with jumps makes the energy non-smooth: smooth its steps (e.g. tanh "
+                    "over a few grid spacings)") if physics.young_angle_field is not None else ""
             self._finish(residual < 1e3 * self.tol,
-                         f"stopped: no energy decrease along the search direction (residual {residual:.1e})")
+                         f"stopped: no energy decrease along the search direction (residual {residual:.1e}){hint}")
         elif status == "stepped":
-            if grid_quality(self.state) > self._resample_quality:
+            if self._line_collapsed():
+                self._finish(False, "stopped: the contact line has shrunk to a point (base radius below "
+                                    f"{_COLLAPSED_LINE:g} of the drop's height): the drop detaches from the substrate"
+                                    + (", pulled away by G < 0" if physics.gravity < 0 else "")
+                                    + "; it has no equilibrium on it")
+            elif grid_quality(self.state) > self._resample_quality:
                 self._try_resample()
             elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
                 self._rebase(metric=False)
@@ -278,6 +292,16 @@ class EquilibriumSolver(Stepper):
         self.rejected_resamples += 1  # wait until the grid is twice as drifted as now before trying again
         self._resample_quality = 2.0 * max(self._resample_quality, grid_quality(self.state))
         return False
+
+    def _line_collapsed(self) -> bool:
+        """Whether a free line's radius fell below _COLLAPSED_LINE of the drop's height (a 179-degree cap,
+        the steepest Young angle allowed, has 0.0087)."""
+        if self.state.physics.pinned or self.state.layout != "polar":
+            return False
+        pts = self.state.points
+        line = pts[-1, :, :2]
+        radius = float(np.sqrt(((line - line.mean(axis=0)) ** 2).sum(axis=1).max()))
+        return radius < _COLLAPSED_LINE * float(pts[..., 2].max())
 
     def _young_mismatch(self) -> float:
         """Largest |theta - theta_Y| (degrees) at the contact-line data points of a free line, 0 if pinned.
