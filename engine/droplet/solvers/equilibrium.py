@@ -174,21 +174,7 @@ class EquilibriumSolver(Stepper):
                 self._finish(True, f"converged to rounding: residual {residual:.1e} (tol {self.tol:.0e}) predicts "
                                    "an energy decrease below what double precision resolves")
         elif status == "below":
-            lowest = self.eval.lowest_z
-            if self._start_dips:
-                self._finish(False, f"stopped: the liquid surface lies below the substrate (lowest point z = "
-                                    f"{lowest:.2e}) and every step would push it further down; start from a "
-                                    "shape above the substrate (smaller perturbations of a flat drop)")
-            elif physics.gravity < 0:
-                self._finish(False, f"stopped: the surface is pulled into the substrate next to the line (lowest "
-                                    f"point z = {lowest:.2e}): with G < 0 a drop this large may have no "
-                                    "equilibrium (it would detach); try a smaller volume or |G|")
-            elif physics.pinned:
-                self._finish(False, "stopped: the liquid surface reaches the substrate outside the contact line "
-                                    "(the contact angle would exceed 180 deg): a pinned line cannot hold this drop")
-            else:
-                self._finish(False, "stopped: every step would push the liquid surface below the substrate "
-                                    f"(lowest point z = {lowest:.2e}); try a finer grid")
+            self._finish(False, self._below_message())
         elif status == "stuck":
             hint = ("; a Young angle field with jumps makes the energy non-smooth: smooth its steps (e.g. tanh "
                     "over a few grid spacings)") if physics.young_angle_field is not None else ""
@@ -292,6 +278,23 @@ class EquilibriumSolver(Stepper):
         self.rejected_resamples += 1  # wait until the grid is twice as drifted as now before trying again
         self._resample_quality = 2.0 * max(self._resample_quality, grid_quality(self.state))
         return False
+
+    def _below_message(self) -> str:
+        """Why every step would sink the liquid into the substrate, for the stop message."""
+        physics, lowest = self.state.physics, self.eval.lowest_z
+        if self._start_dips:
+            return (f"stopped: the liquid surface lies below the substrate (lowest point z = {lowest:.2e}) and "
+                    "every step would push it further down; start from a shape above the substrate (smaller "
+                    "perturbations of a flat drop)")
+        if physics.gravity < 0:
+            return (f"stopped: the surface is pulled into the substrate next to the line (lowest point z = "
+                    f"{lowest:.2e}): with G < 0 a drop this large may have no equilibrium (it would detach); "
+                    "try a smaller volume or |G|")
+        if physics.pinned:
+            return ("stopped: the liquid surface reaches the substrate outside the contact line (the contact "
+                    "angle would exceed 180 deg): a pinned line cannot hold this drop")
+        return (f"stopped: every step would push the liquid surface below the substrate (lowest point z = "
+                f"{lowest:.2e}); try a finer grid")
 
     def _line_collapsed(self) -> bool:
         """Whether a free line's radius fell below _COLLAPSED_LINE of the drop's height (a 179-degree cap,
