@@ -12,11 +12,11 @@ a block needs are a sliding window over the control rows, and
 
 each is one batched matrix product over strided views, without copies (2-2.5x faster than a CSR
 product on a 64 x 64 droplet's volume rule). ``right`` and ``right_transposed`` are the same
-products from the right, X B^T and Y B, for the u stage, whose samples are rows. A periodic direction (folded onto its n distinct
-control rows) wraps: the forward input gets p rows appended (``pad``), the backward's first p
-rows add the end of A. Rows near the ends take two small dense products. A repeated knot, or
-fewer than 2p spans, falls back to plain dense products. Arrays are component-major:
-(k, rows, M), one basis order (value or derivative) per component k.
+products from the right, X B^T and Y B, for the u stage, whose samples are rows. A periodic
+direction (folded onto its n distinct control rows) wraps: the forward input gets p rows appended
+(``pad``), the backward's first p rows add the end of A. Rows near the ends take two small dense
+products. A repeated knot, or fewer than 2p spans, falls back to plain dense products. Arrays are
+component-major: (k, rows, M), one basis order (value or derivative) per component k.
 """
 from __future__ import annotations
 

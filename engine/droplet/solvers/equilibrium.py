@@ -196,8 +196,9 @@ class EquilibriumSolver(Stepper):
         """One constrained quasi-Newton iteration: (residual, status).
 
         status: "converged" (nothing done), "rounding" (converged as far as the energy's rounding
-        lets the line search see: a smaller ``tol`` cannot be met in double precision), "stepped", "retry" (the memory or metric was reset),
-        "below" (every step would sink the liquid into the substrate) or "stuck".
+        lets the line search see: a smaller ``tol`` cannot be met in double precision), "stepped",
+        "retry" (the memory or metric was reset), "below" (every step would sink the liquid into the
+        substrate) or "stuck".
         """
         g = self.dofs.pull_back(self.eval.grad_energy)
         a = self.dofs.pull_back(self.eval.grad_volume)
