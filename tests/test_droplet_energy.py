@@ -37,11 +37,15 @@ def _energy_volume(model, P, physics):
     return ev.energy, ev.volume
 
 
+def _case(name):
+    """A case's droplet, its energy model and its control points."""
+    drop = CASES[name]()
+    return drop, EnergyModel(drop), drop.control_points
+
+
 @pytest.mark.parametrize("name", CASES)
 def test_gradients_match_central_differences(name):
-    drop = CASES[name]()
-    model = EnergyModel(drop)
-    P = drop.control_points
+    drop, model, P = _case(name)
     ev = model.evaluate(P, drop.physics)
     rng = np.random.default_rng(7)
     for _ in range(3):
@@ -61,9 +65,7 @@ def test_gradients_match_central_differences(name):
 
 @pytest.mark.parametrize("name", CASES)
 def test_evaluation_without_gradient_completes_to_the_same_numbers(name):
-    drop = CASES[name]()
-    model = EnergyModel(drop)
-    P = drop.control_points
+    drop, model, P = _case(name)
     full = model.evaluate(P, drop.physics)
     lazy = model.evaluate(P, drop.physics, gradient=False)
     assert lazy.grad_energy is None

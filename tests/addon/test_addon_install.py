@@ -68,6 +68,13 @@ def test_legacy_zip_has_bl_info_and_no_wheels():
     assert info["blender"] == (3, 4, 0) and ".".join(map(str, info["version"])) == VERSION
 
 
+def _fresh_process(code: str, tags: tuple[str, ...]) -> dict[str, str]:
+    """Run ``code`` in a fresh Python (bpy imported there, not here); its ``TAG value`` lines by tag."""
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd="/")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return dict(line.split(" ", 1) for line in proc.stdout.splitlines() if line.startswith(tags))
+
+
 def test_a_fresh_process_uses_the_bundled_scipy(profile):
     code = (
         "import sys; sys.path.insert(0, %r)\n"
@@ -80,10 +87,7 @@ def test_a_fresh_process_uses_the_bundled_scipy(profile):
         "print('SCIPY', scipy.__version__, scipy.__file__)\n"
         "print('ENGINE', sys.modules['bl_ext.user_default.droplet.engine'].__file__)\n"
     ) % (str(ROOT), str(profile))
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd="/")
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    lines = dict(line.split(" ", 1) for line in proc.stdout.splitlines() if line.startswith(("SCIPY",
-                                                                                             "ENGINE")))
+    lines = _fresh_process(code, ("SCIPY", "ENGINE"))
     version, where = lines["SCIPY"].split(" ", 1)
     assert version == "1.15.3"
     assert where.startswith(str(profile / "extensions" / ".local")), where
@@ -143,10 +147,7 @@ def test_without_scipy_the_addon_loads_and_says_what_to_do_once(profile):
         "except RuntimeError as exc:\n"
         "    print('CREATE', str(exc).splitlines()[-1])\n"
     ) % (str(ROOT), str(profile))
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd="/")
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    lines = dict(line.split(" ", 1) for line in proc.stdout.splitlines()
-                 if line.startswith(("TRIES", "SAME", "MESSAGE", "CREATE")))
+    lines = _fresh_process(code, ("TRIES", "SAME", "MESSAGE", "CREATE"))
     assert lines["TRIES"] == "1" and lines["SAME"] == "1"
     message = lines["MESSAGE"]
     assert message.startswith("Droplet needs scipy") and "blender --background --python-expr" in message

@@ -298,14 +298,14 @@ class EquilibriumSolver(Stepper):
                 f"{lowest:.2e}); try a finer grid")
 
     def _line_collapsed(self) -> bool:
-        """Whether a free line's radius fell below _COLLAPSED_LINE of the drop's height (a 179-degree cap,
+        """Whether a free line's radius fell below _COLLAPSED_LINE of the apex height (a 179-degree cap,
         the steepest Young angle allowed, has 0.0087)."""
         if self.state.physics.pinned or self.state.layout != "polar":
             return False
         pts = self.state.points
-        line = pts[-1, :, :2]
+        line = pts[-1, :, :2]  # per step: a ring of points and the apex, not the whole grid
         radius = float(np.sqrt(((line - line.mean(axis=0)) ** 2).sum(axis=1).max()))
-        return radius < _COLLAPSED_LINE * float(pts[..., 2].max())
+        return radius < _COLLAPSED_LINE * float(pts[0, 0, 2])
 
     def _young_mismatch(self) -> float:
         """Largest |theta - theta_Y| (degrees) at the contact-line data points of a free line, 0 if pinned.
