@@ -8,9 +8,9 @@ outward in-plane normal of the contact line for contact points of a free line (s
 the substrate), nothing for a pinned line. The apex row of a polar grid is one point and one
 unknown. Tangential redistribution is a separate, explicit operation (``resample``).
 
-P = P_ref + reshape(M w): M is a sparse (3 nc, ndof) matrix, so gradients map back as M^T g.
-Directions come from basis matrices cached per lofting (``lofting_bases``), and the sparsity of M
-is cached per grid structure: a re-base costs a few small dense products.
+P = P_ref + reshape(M w), and gradients map back as M^T g; M is applied as a gather of w and its
+transpose as a bincount, over a pattern cached per grid structure. Directions come from basis
+matrices cached per lofting (``lofting_bases``): a re-base costs a few small dense products.
 """
 from __future__ import annotations
 
@@ -18,7 +18,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..geometry.fundamental_forms import cross, normalize, tangent_frame, unit
 from ..nurbs.validation import check_choice
@@ -113,17 +112,13 @@ class _Pattern:
     """The structure of the unknowns of one kind of grid (shape, layout, pinned or free), shared.
 
     ``unknowns`` (m, n, 3): the solver unknowns each control point moves with (-1: none); slot 0
-    has weight 1, slots 1 and 2 (the apex ring's tilts) get their weights per re-base. The CSR
-    arrays of M follow: entry e of M is directions.flat[dir_index[e]] * weights.flat[weight_index[e]];
-    ``transpose`` orders M's entries as those of M^T.
+    has weight 1, slots 1 and 2 (the apex ring's tilts) get their weights per re-base. ``own``
+    (m n,): slot 0's unknown of each control point, ``size`` where it has none (the index of a
+    zero appended to w, and of a discarded bin of the pull-back).
     """
     unknowns: np.ndarray
     size: int
-    indptr: np.ndarray
-    indices: np.ndarray
-    dir_index: np.ndarray
-    weight_index: np.ndarray
-    transpose: tuple[np.ndarray, np.ndarray, np.ndarray]  # (entry order, indices, indptr) of M^T
+    own: np.ndarray
 
 
 @lru_cache(maxsize=32)
@@ -146,19 +141,11 @@ def _pattern(m: int, n: int, polar: bool, pinned: bool) -> _Pattern:
         unknowns[2:, folded_order(n), 0] = number
     else:
         unknowns[movable, 0] = np.arange(movable.sum())
-    flat = unknowns.reshape(-1, 3)
-    valid = flat >= 0
-    # M's entries in CSR order: control point c, coordinate x, then c's unknowns k
-    c, x, k = np.nonzero(np.broadcast_to(valid[:, None, :], (m * n, 3, 3)))
-    indices = flat[c, k]
-    indptr = np.concatenate([[0], np.cumsum(np.repeat(valid.sum(axis=1), 3))])
-    size = int(flat.max()) + 1
-    shape = (3 * m * n, size)
-    # 1 + the number of each entry of M, carried into M^T's order
-    MT = sp.csr_matrix((np.arange(1.0, indices.size + 1), indices, indptr), shape=shape).T.tocsr()
-    transpose = (MT.data.astype(int) - 1, MT.indices, MT.indptr)
-    pattern = _Pattern(unknowns, size, indptr, indices, 3 * c + x, 3 * c + k, transpose)
-    for a in (unknowns, indptr, indices, pattern.dir_index, pattern.weight_index) + transpose:
+    size = int(unknowns.max()) + 1
+    own = unknowns[..., 0].ravel()
+    own = np.where(own >= 0, own, size)
+    pattern = _Pattern(unknowns, size, own)
+    for a in (unknowns, own):
         a.setflags(write=False)  # shared by every NormalDofs of this structure
     return pattern
 
@@ -175,17 +162,18 @@ class NormalDofs:
     (``unknowns`` -1 for none). On a polar grid the apex row is one unknown, and the first ring
     moves along the apex normal as a plane through the apex: its points move by the apex offset
     plus two tilts weighted by their position in the plane, so the apex keeps a tangent plane (no
-    cone). Every other movable point has one unknown of its own. ``M`` maps w to control-point
-    displacements (3 nc, size), ``MT`` is its transpose.
+    cone). Every other movable point has one unknown of its own. The map is a gather (and its
+    transpose a bincount) over the shared pattern: no matrix is built per re-base.
     """
 
     def __init__(self, droplet: Droplet):
         m, n = droplet.shape
         polar = droplet.layout == "polar"
-        pattern = _pattern(m, n, polar, droplet.physics.pinned)
+        self._pattern = pattern = _pattern(m, n, polar, droplet.physics.pinned)
         directions, _ = motion_directions(droplet, at="control")
         weights = np.zeros((m, n, 3))
         weights[..., 0] = 1.0
+        self._tilts = None
         if polar:
             apex_dir = unit(directions[0].mean(axis=0))
             directions[0] = directions[1] = apex_dir
@@ -193,18 +181,21 @@ class NormalDofs:
             r = P[1] - P[0, 0]
             e1, e2 = tangent_frame(apex_dir)
             weights[1, :, 1], weights[1, :, 2] = r @ e1, r @ e2
+            self._tilts = np.ascontiguousarray(weights[1, :, 1:].T)  # (2, n): the first ring's tilt weights
         self.directions, self.weights, self.unknowns = directions, weights, pattern.unknowns
         self.size = pattern.size
-        data = directions.ravel()[pattern.dir_index] * weights.ravel()[pattern.weight_index]
-        shape = (3 * m * n, self.size)
-        self.M = sp.csr_matrix((data, pattern.indices, pattern.indptr), shape=shape)
-        order, indices, indptr = pattern.transpose
-        self.MT = sp.csr_matrix((data[order], indices, indptr), shape=shape[::-1])
 
     def displacement(self, w: np.ndarray, shape: tuple) -> np.ndarray:
         """Control-point displacement (m, n, 3) for unknowns w."""
-        return (self.M @ w).reshape(shape)
+        amount = np.append(w, 0.0)[self._pattern.own].reshape(shape[:2])
+        if self._tilts is not None:
+            amount[1] += w[1:3] @ self._tilts
+        return (self.directions * amount[..., None]).reshape(shape)
 
     def pull_back(self, grad: np.ndarray) -> np.ndarray:
         """Gradient with respect to w from a gradient with respect to the control points."""
-        return self.MT @ np.ascontiguousarray(grad).ravel()
+        along = np.einsum("ijk,ijk->ij", grad.reshape(self.directions.shape), self.directions)
+        out = np.bincount(self._pattern.own, along.ravel(), self.size + 1)[:-1]
+        if self._tilts is not None:
+            out[1:3] += self._tilts @ along[1]
+        return out

@@ -56,6 +56,13 @@ class LoftingBases:
         return self._basis(0, self.sites[0], 1), self._basis(1, self.sites[1], 1)
 
     @cached_property
+    def collocation(self) -> tuple[np.ndarray, np.ndarray]:
+        """(Au, Av): the collocation matrices (m, nu) and (n, nv), dense and contiguous: data points
+        = Au P Av^T for control points P."""
+        Bu, Bv = self.data
+        return np.ascontiguousarray(Bu[0]), np.ascontiguousarray(Bv[0])
+
+    @cached_property
     def control_sites(self) -> tuple[np.ndarray, np.ndarray]:
         """The Greville abscissae of the distinct control points of each direction (m,), (n,): the
         average of the p knots after each basis function's first, where its control point acts

@@ -15,6 +15,7 @@ replace it for patterned substrates. ``gravity`` is G = rho g / gamma in 1/lengt
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -70,6 +71,19 @@ class Physics:
         return replace(self, **changes)
 
 
+@lru_cache(maxsize=64)
+def _contact_mask(layout: str, m: int, n: int) -> np.ndarray:
+    """Which points of an (m, n) grid of ``layout`` lie on the contact line (read-only, shared)."""
+    mask = np.zeros((m, n), dtype=bool)
+    if layout == "polar":
+        mask[-1] = True
+    else:
+        mask[0] = mask[-1] = True
+        mask[:, 0] = mask[:, -1] = True
+    mask.setflags(write=False)
+    return mask
+
+
 class Droplet:
     """Data points (m, n, 3), their frozen lofting, and the physics. Immutable: operations return new droplets.
 
@@ -90,7 +104,7 @@ class Droplet:
             raise ValueError(f"degree must be between 1 and {min(m, n) - 1} for a {m} x {n} grid, got {degree}")
         if self.layout == "polar" and np.ptp(pts[0], axis=0).max() > 0:
             pts[0] = pts[0].mean(axis=0)  # one apex, exactly collapsed
-        pts[self.contact_mask_for(m, n), 2] = 0.0  # contact line exactly on the substrate
+        pts[_contact_mask(self.layout, m, n), 2] = 0.0  # contact line exactly on the substrate
         pts.setflags(write=False)
         self.points = pts
         self.physics = physics
@@ -109,13 +123,7 @@ class Droplet:
         return self.points.shape[:2]
 
     def contact_mask_for(self, m: int, n: int) -> np.ndarray:
-        mask = np.zeros((m, n), dtype=bool)
-        if self.layout == "polar":
-            mask[-1] = True
-        else:
-            mask[0] = mask[-1] = True
-            mask[:, 0] = mask[:, -1] = True
-        return mask
+        return _contact_mask(self.layout, m, n).copy()
 
     @property
     def contact_mask(self) -> np.ndarray:
@@ -147,6 +155,20 @@ class Droplet:
         """
         return Droplet(points, self.layout, self.degree, self.physics, self.lofter, self.clustering,
                        control_points)
+
+    def _moved(self, points: np.ndarray, control_points: np.ndarray | None = None) -> "Droplet":
+        """:meth:`with_points` for the engine's own updates, which hand over a fresh finite float64
+        (m, n, 3) array: it is kept (not copied or checked), only snapped to the apex and the
+        substrate. A solver step makes several such droplets; the checks cost as much as its work on
+        a small grid."""
+        if self.layout == "polar":
+            points[0] = points[0, 0]  # one apex (the rows of a collapsed control row agree to rounding)
+        points[_contact_mask(self.layout, *self.shape), 2] = 0.0
+        points.setflags(write=False)
+        out = Droplet.__new__(Droplet)
+        out.__dict__.update(self.__dict__)
+        out.points, out._control, out._surface = points, control_points, None
+        return out
 
     def reparameterized(self, points=None) -> "Droplet":
         """New parameters and knots computed from the (new) data points: the report's re-sampling step."""

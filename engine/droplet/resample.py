@@ -236,7 +236,7 @@ def resample(droplet: Droplet) -> Droplet:
     pinned = droplet.physics.pinned
     polar = droplet.layout == "polar"
     pts = _redistribute_along_u(droplet, tu, keep_ends=pinned or not polar)
-    step1 = droplet.with_points(pts)
+    step1 = droplet._moved(pts)
     m = droplet.shape[0]
     if polar:
         rows = slice(1, m - 1 if pinned else m)
@@ -250,7 +250,7 @@ def resample(droplet: Droplet) -> Droplet:
         contact = droplet.contact_mask
         pts[contact] = droplet.points[contact]
     if parameters_still_fit(droplet, pts):
-        return droplet.with_points(pts)
+        return droplet._moved(pts)
     return droplet.reparameterized(pts)
 
 

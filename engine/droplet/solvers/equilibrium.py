@@ -23,6 +23,7 @@ import numpy as np
 from ...nurbs.validation import check_integer
 from ..dofs import NormalDofs, flatten_apex_ring
 from ..energy import EnergyModel, Evaluation
+from ..lofting_bases import lofting_bases
 from ..model import Droplet
 from ..preconditioner import Metric, MetricAssembler
 from ..resample import grid_quality, resample
@@ -146,14 +147,12 @@ class EquilibriumSolver(Stepper):
 
     def _set_points(self, P: np.ndarray) -> None:
         """The state's data points from control points P: the surface at the frozen parameters, A_u P A_v^T."""
-        lofter = self.state.lofter
+        Bu, Bv = lofting_bases(self.state.lofter).collocation
         nu, nv = P.shape[:2]
-        rows = (lofter.collocation_u.matrix @ P.reshape(nu, -1)).reshape(nu, nv, 3)
-        cols = lofter.collocation_v.matrix @ np.swapaxes(rows, 0, 1).reshape(nv, -1)
-        points = np.swapaxes(cols.reshape(nv, nu, 3), 0, 1)
+        points = np.matmul(Bv, (Bu @ P.reshape(nu, -1)).reshape(-1, nv, 3))  # dense: faster than CSR up to 64 x 64
         if self._line is not None:  # a pinned line stays exactly where it was, not just to rounding
             points[self.state.contact_mask] = self._line
-        self.state = self.state.with_points(points, control_points=P)
+        self.state = self.state._moved(points, control_points=P)
 
     # -------------------------------------------------------------- quasi-Newton
     def _advance(self) -> float:

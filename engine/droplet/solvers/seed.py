@@ -107,7 +107,7 @@ class SeedSolver(Stepper):
 
     def _move(self, data_change: np.ndarray, P: np.ndarray) -> None:
         self.P = P
-        self.state = self.state.with_points(self.state.points + data_change, control_points=P)
+        self.state = self.state._moved(self.state.points + data_change, control_points=P)
         self._energy = self.model.evaluate(P, self.state.physics, gradient=False)
 
     # -------------------------------------------------------------- the operator pair
