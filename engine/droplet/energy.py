@@ -202,10 +202,13 @@ class EnergyModel:
     def _wetting_gradient(self, P: np.ndarray, physics: Physics) -> np.ndarray:
         """d/dP_l of -integral over the base of f = -closed integral f(C) N_l (y', -x') dv, f = cos theta_Y."""
         grad = np.zeros(P.shape)
+        flat = grad.reshape(-1, 3)
         for index, B, w, C, T in self.boundary.curves(P):
-            f = physics.cos_young(C[:, 0], C[:, 1])
-            normal_flux = np.stack([T[:, 1], -T[:, 0], np.zeros(len(C))], axis=1)
-            np.add.at(grad.reshape(-1, 3), index, -(B[0].T @ ((w * f)[:, None] * normal_flux)))
+            wf = w * physics.cos_young(C[:, 0], C[:, 1])
+            flux = np.zeros((len(C), 3))  # w f (y', -x', 0)
+            np.multiply(T[:, 1], wf, out=flux[:, 0])
+            np.multiply(T[:, 0], -wf, out=flux[:, 1])
+            flat[index] -= B[0].T @ flux  # a piece's indices are distinct; corners get two pieces in turn
         return grad
 
     def _base_integral(self, P: np.ndarray, physics: Physics) -> float:

@@ -69,7 +69,8 @@ class VolumeCubic:
         values = self.grid.values(X)
         c = self.coefficients(X, values)
         t = solve_cubic_nearest(c, target)
-        return Restored(t, float(np.polyval(c[::-1], t)), values, self.direction_values)
+        volume = ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
+        return Restored(t, float(volume), values, self.direction_values)
 
 
 @dataclass

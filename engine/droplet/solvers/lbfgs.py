@@ -9,7 +9,7 @@ difference of gradients, and K^-1 of both gradients was computed when they were 
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_triangular
+from scipy.linalg.lapack import dtrtrs
 
 
 class MetricLBFGS:
@@ -65,11 +65,11 @@ class MetricLBFGS:
             return KG
         S, Y, KY = self._S[:m], self._Y[:m], self._KY[:m]  # rows are the pairs
         gamma = float(S[-1] @ Y[-1]) / float(Y[-1] @ KY[-1])
-        STY = S @ Y.T
-        R = np.triu(STY)
-        middle = np.diag(np.diag(STY)) + gamma * (Y @ KY.T)
-        RinvSG = solve_triangular(R, S @ G)
-        top = solve_triangular(R, middle @ RinvSG - gamma * (KY @ G), trans="T")
+        STY = S @ Y.T  # its upper triangle is R; LAPACK's triangular solves read only that
+        middle = gamma * (Y @ KY.T)
+        middle.flat[::m + 1] += STY.flat[::m + 1]
+        RinvSG = _upper_solve(STY, S @ G)
+        top = _upper_solve(STY, middle @ RinvSG - gamma * (KY @ G), transposed=True)
         return gamma * KG + S.T @ top - gamma * (KY.T @ RinvSG)
 
     def remember(self, s: np.ndarray, y: np.ndarray, lam: float) -> None:
@@ -77,3 +77,12 @@ class MetricLBFGS:
         sy = float(s @ y)
         if sy > 1e-12 * np.linalg.norm(s) * np.linalg.norm(y) and self._last is not None:
             self._pending = (s, y, lam, self._last)
+
+
+def _upper_solve(A: np.ndarray, B: np.ndarray, transposed: bool = False) -> np.ndarray:
+    """R^-1 B (or R^-T B) for the upper triangle R of the small square A: LAPACK's dtrtrs directly,
+    a few microseconds instead of scipy.linalg.solve_triangular's checks."""
+    x, info = dtrtrs(A, B, lower=0, trans=1 if transposed else 0)
+    if info > 0:
+        raise np.linalg.LinAlgError(f"L-BFGS: s.y of pair {info} is zero")
+    return x
