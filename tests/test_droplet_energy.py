@@ -173,3 +173,19 @@ def test_span_products_with_a_repeated_knot_fall_back_to_plain_products():
     T, A = rng.standard_normal((2, knots.size - 4, 5)), rng.standard_normal((2, nodes.size, 5))
     assert np.allclose(products.forward(T), [np.asarray(B[0]) @ T[0], np.asarray(B[1]) @ T[1]], rtol=0, atol=1e-13)
     assert np.allclose(products.backward(A), [np.asarray(B[0]).T @ A[0], np.asarray(B[1]).T @ A[1]], rtol=0, atol=1e-12)
+
+
+def test_volume_gradient_by_the_area_rule_approaches_the_exact_one():
+    """The area rule's volume gradient (p points per span, exact to degree 2p - 1 of the integrand's
+    3p - 1) is not exact but converges: relative to the gradient, 8e-7 on 16 x 16, 6e-8 on 32 x 32
+    and 7e-9 on 64 x 64 (the first ring's long spans at the collapsed apex keep the rate near h^3.5,
+    below a smooth patch's h^2p)."""
+    errors = []
+    for grid in (16, 32):
+        drop = spherical_cap(grid, volume=1.0, base_radius=1.0)
+        model, P = EnergyModel(drop), drop.control_points
+        exact = model.volume_gradient(P)
+        errors.append(np.abs(model.area_volume_gradient(P) - exact).max() / np.abs(exact).max())
+    assert errors[1] < 1e-7
+    assert errors[1] < errors[0] / 8
+    assert errors[1] > 0  # a different rule, not the exact one again

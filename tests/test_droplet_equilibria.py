@@ -138,3 +138,28 @@ def test_coarse_grid_free_line_recedes_to_the_young_angle(degree):
     assert_rel(d.energy, 2.0 * np.pi * R * R, 1e-5)
     assert_rel(d.apex_height, R, 2e-4)
     assert_line(d.contact_angle_deg, 90.0, 0.1)
+
+
+def test_a_wrong_area_rule_volume_gradient_cannot_change_the_result(monkeypatch):
+    """On large grids the solver may take the volume's gradient from the area rule while the
+    residual is large; convergence is decided with the exact one. With that gradient made wrong by
+    1e-4 (a hundred times its real error) the relaxation must end where the exact one does."""
+    from engine.droplet.energy import EnergyModel
+    from engine.droplet.solvers import equilibrium
+    drop = spherical_cap(32, base_radius=1.0, volume=1.0)
+    reference = relaxed(drop)
+    exact_area = EnergyModel.area_volume_gradient
+    calls = []
+
+    def wrong(self, P, Xa=None):
+        calls.append(1)
+        g = exact_area(self, P, Xa)
+        return g * (1.0 + 1e-4 * np.cos(np.arange(g.size)).reshape(g.shape))
+
+    monkeypatch.setattr(EnergyModel, "area_volume_gradient", wrong)
+    solver = relaxed(drop)
+    assert calls, "the area rule was not used on 32 x 32"
+    assert equilibrium._AREA_GRADIENT_POINTS <= 32 * 32
+    assert solver.eval.exact_volume_gradient
+    assert_rel(solver.diagnostics.apex_height, cap_height(1.0, 1.0), 1e-4)
+    assert abs(solver.diagnostics.apex_height - reference.diagnostics.apex_height) < 1e-6

@@ -17,7 +17,10 @@ per knot span on the NURBS itself (no mesh), with two rules:
   -closed integral of cos(theta_Y(C)) N_l (y', -x') dv.
 
 Control points are the distinct ones, shape (nu, nv, 3) (a periodic direction is folded), so the
-gradients are exact derivatives of exactly the numbers reported. Nodal values and their pull-back
+gradients are exact derivatives of exactly the numbers reported. One exception, on request
+(``exact_volume_gradient = False``): the volume gradient from the area rule's nodes, whose error
+falls like h^2p; a solver takes it only where that error is below what its tolerance can see, and
+checks its result with the exact one (``solvers.equilibrium``). Nodal values and their pull-back
 live in ``nodal``; the kernels here walk them in cache-sized row blocks.
 """
 from __future__ import annotations
@@ -38,6 +41,7 @@ __all__ = ["EnergyModel", "Evaluation", "VolumeCubic", "solve_cubic_nearest", "v
 
 _RADIAL_POINTS = 24  # Gauss-Legendre points from the base centre to the contact line
 AREA_COMPONENTS = ("z", "xu", "yu", "zu", "xv", "yv", "zv")
+_VOLUME_IN_AREA = tuple(AREA_COMPONENTS.index(c) for c in VOLUME_COMPONENTS)
 
 
 def volume_points_per_span(degree: int) -> int:
@@ -50,6 +54,7 @@ class Evaluation:
     """Energy terms at one set of control points, with gradients (nu, nv, 3) when requested.
 
     ``lowest_z``: the lowest height at the area rule's nodes (the liquid must not sink below z = 0).
+    ``exact_volume_gradient``: whether ``grad_volume`` came from the exact rule (see the module).
     """
     area: float
     volume: float
@@ -59,6 +64,7 @@ class Evaluation:
     lowest_z: float = np.nan
     grad_energy: np.ndarray | None = None
     grad_volume: np.ndarray | None = None
+    exact_volume_gradient: bool = True
     _pending: tuple | None = field(default=None, repr=False)
 
     @property
@@ -123,6 +129,9 @@ class EnergyModel:
         self.area_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS)
         self.volume_grid = QuadratureGrid(lofter, p, self.shape, exact, VOLUME_COMPONENTS)
         self.boundary = _Boundary(droplet, exact)
+        self.exact_volume_gradient = True
+        self._pair_grid = None  # the area rule's nodes for the area's and the volume's adjoints, on demand
+        self._area_args = (lofter, p, ng)
         if self.layout == "polar":  # the contact row u = 1 at the data azimuths, for per-step angles
             fold_v = nv if lofter.periodic_v else None
             end = np.array([lofter.knots_u[-1]])
@@ -152,7 +161,7 @@ class EnergyModel:
         """
         G = physics.gravity
         Xa = self.area_grid.values(P)
-        Aa = np.empty_like(Xa) if restored is not None else None
+        Aa, both = self._adjoints(Xa) if restored is not None else (None, None)
         sums = np.zeros(4)  # area, integral z^2 J / 2, volume, lowest z
         sums[3] = np.inf
         _blockwise(_area_block, self.area_grid, Xa, Aa, sums, G)
@@ -164,7 +173,7 @@ class EnergyModel:
             Xv, volume = restored, restored.volume
         wetting, base_area = self._wetting(P, physics)
         ev = Evaluation(float(sums[0]), volume, G * float(sums[1]), wetting, base_area, float(sums[3]))
-        ev._pending = (P, physics, Xa, Aa, Xv)
+        ev._pending = (P, physics, Xa, Aa, Xv, both)
         if gradient:
             self.add_gradient(ev)
         return ev
@@ -173,22 +182,64 @@ class EnergyModel:
         """Fill ``grad_energy`` and ``grad_volume`` of an evaluation made without them."""
         if ev.grad_energy is not None:
             return ev
-        P, physics, Xa, Aa, Xv = ev._pending
-        sums = np.zeros(4)
-        sums[3] = np.inf
+        P, physics, Xa, Aa, Xv, both = ev._pending
         if Aa is None:
-            Aa = np.empty_like(Xa)
+            sums = np.zeros(4)
+            sums[3] = np.inf
+            Aa, both = self._adjoints(Xa)
             _blockwise(_area_block, self.area_grid, Xa, Aa, sums, physics.gravity)
+        ev.exact_volume_gradient = both is None
+        if both is None:
+            ev.grad_energy = self.area_grid.pull_back(Aa)
+            ev.grad_volume = self._exact_volume_gradient(Xv)
+        else:  # both gradients from the area rule's nodes, pulled back together
+            ev.grad_energy, ev.grad_volume = self._area_pair().pull_back(self._volume_adjoints(Xa, both))
+        ev.grad_energy += self._wetting_gradient(P, physics)
+        ev._pending = None
+        return ev
+
+    def _adjoints(self, Xa: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
+        """Room for the area's adjoints (7, Qv, Qu) and, while the volume's gradient comes from the
+        area rule, the room for both (12, Qv, Qu) that the area's are the first part of."""
+        if self.exact_volume_gradient:
+            return np.empty_like(Xa), None
+        both = np.empty((len(AREA_COMPONENTS) + len(VOLUME_COMPONENTS),) + Xa.shape[1:])
+        return both[:len(AREA_COMPONENTS)], both
+
+    def _area_pair(self) -> QuadratureGrid:
+        """The area rule's nodes with the area's components and then the volume's, feeding two gradients."""
+        if self._pair_grid is None:
+            lofter, p, ng = self._area_args
+            outputs = (0,) * len(AREA_COMPONENTS) + (1,) * len(VOLUME_COMPONENTS)
+            self._pair_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS + VOLUME_COMPONENTS, outputs)
+        return self._pair_grid
+
+    def _volume_adjoints(self, Xa: np.ndarray, A: np.ndarray) -> np.ndarray:
+        """Fill A[7:] with the volume's adjoints at the area rule's nodes Xa; returns A."""
+        grid = self.area_grid
+        Av = A[len(AREA_COMPONENTS):]
+        sums = np.zeros(4)
+        for blk in grid.blocks:
+            _volume_block([Xa[k, blk] for k in _VOLUME_IN_AREA], grid.W[blk], Av[:, blk], sums)
+        return A
+
+    def _exact_volume_gradient(self, Xv: "np.ndarray | Restored") -> np.ndarray:
+        """dV/dP from the volume rule's nodal values (formed block by block from a restoring cubic's)."""
         grid = self.volume_grid
         Av = np.empty((len(VOLUME_COMPONENTS),) + grid.W.shape)
         scratch = np.empty((len(VOLUME_COMPONENTS), grid.blocks[0].stop, grid.W.shape[1]))
+        sums = np.zeros(4)
         for blk in grid.blocks:
             X = Xv.block(blk, scratch) if isinstance(Xv, Restored) else Xv[:, blk]
             _volume_block(X, grid.W[blk], Av[:, blk], sums)
-        ev.grad_energy = self.area_grid.pull_back(Aa) + self._wetting_gradient(P, physics)
-        ev.grad_volume = grid.pull_back(Av)
-        ev._pending = None
-        return ev
+        return grid.pull_back(Av)
+
+    def area_volume_gradient(self, P: np.ndarray, Xa: np.ndarray | None = None) -> np.ndarray:
+        """dV/dP by the area rule (not exact: its error falls like h^2p), from its nodal values Xa
+        of P when known. A 64 x 64 step saves a millisecond: the volume rule has 2.7x the nodes."""
+        X = self.area_grid.values(P) if Xa is None else Xa
+        A = np.zeros((len(AREA_COMPONENTS) + len(VOLUME_COMPONENTS),) + X.shape[1:])
+        return self._area_pair().pull_back(self._volume_adjoints(X, A))[1]
 
     def _wetting(self, P: np.ndarray, physics: Physics) -> tuple[float, float]:
         """Wetting energy -integral(cos theta_Y dA) over the base, and the base area."""

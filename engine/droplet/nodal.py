@@ -35,7 +35,7 @@ class QuadratureGrid:
     """
 
     def __init__(self, lofter, degree: int, shape: tuple[int, int], points_per_span: int,
-                 components: tuple[str, ...]):
+                 components: tuple[str, ...], outputs: tuple[int, ...] | None = None):
         nu, nv = shape
         self.shape, self.components = shape, tuple(components)
         xu, wu = span_rule(lofter.knots_u, degree, points_per_span)
@@ -50,12 +50,15 @@ class QuadratureGrid:
         self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
         v_order = [int(kind == "Sv") for _, kind in kinds]
         self._u = SpanProducts(degree, lofter.knots_u, xu, points_per_span, nu, False, (0, 1))  # values, d/du
-        # pull-back: per u order, the one-hot map that sums the components of each coordinate
+        # pull-back: per u order, the one-hot map that sums the components of each coordinate (of
+        # each output: components may feed different gradients, pulled back together)
+        out = np.zeros(len(kinds), dtype=int) if outputs is None else np.asarray(outputs)
+        self._outputs = int(out.max()) + 1
         self._gather = []
         for order in (0, 1):
-            combine = np.zeros((3, len(kinds)))
+            combine = np.zeros((3 * self._outputs, len(kinds)))
             picked = np.flatnonzero(self._u_order == order)
-            combine[self._coords[picked], picked] = 1.0
+            combine[3 * out[picked] + self._coords[picked], picked] = 1.0
             if picked.size:
                 self._gather.append((order, combine))
         self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order)
@@ -72,14 +75,17 @@ class QuadratureGrid:
         return self._v.forward(stacked)
 
     def pull_back(self, adjoints: np.ndarray) -> np.ndarray:
-        """d(quantity)/dP (nu, nv, 3) from its derivatives by the nodal components (k, Qv, Qu).
+        """d(quantity)/dP (nu, nv, 3) from its derivatives by the nodal components (k, Qv, Qu);
+        with ``outputs``, one such gradient per output, (outputs, nu, nv, 3).
 
         Components of one coordinate and one u order share the u product, so they are summed first.
         """
         nu, nv = self.shape
         Qu = self.nodes_u.size
+        rows = 3 * self._outputs * nv
         U = self._v.backward(adjoints).reshape(len(self.components), -1)  # (k, nv Qu)
-        grad = np.zeros((3 * nv, nu))  # rows (coordinate, control column)
+        grad = np.zeros((rows, nu))  # rows (output, coordinate, control column)
         for order, combine in self._gather:
-            grad += self._u.right_transposed((combine @ U).reshape(3 * nv, Qu), order)
-        return np.ascontiguousarray(grad.reshape(3, nv, nu).transpose(2, 1, 0))
+            grad += self._u.right_transposed((combine @ U).reshape(rows, Qu), order)
+        grad = np.ascontiguousarray(grad.reshape(self._outputs, 3, nv, nu).transpose(0, 3, 2, 1))
+        return grad[0] if self._outputs == 1 else grad

@@ -44,6 +44,11 @@ _YOUNG_MISMATCH_DEG = 10.0  # a free line converged this far off the Young angle
 _COLLAPSED_LINE = 1e-3   # a free line whose radius is this fraction of the drop's height has detached
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
+_QUALITY_MOTION = 0.01    # the grid quality is measured again once a control point moved this many spacings
+_AREA_GRADIENT_POINTS = 1024  # control points from which the area rule's volume gradient is used ...
+_AREA_GRADIENT_MARGIN = 10.0  # ... while the residual is this many times the floor its error sets ...
+_AREA_GRADIENT_STALL = 5      # ... and has halved within this many steps
+_AREA_GRADIENT_CHECK = 1e-3   # the floor is measured (once per grid) when the residual first falls below this
 
 
 class EquilibriumSolver(Stepper):
@@ -52,7 +57,12 @@ class EquilibriumSolver(Stepper):
     ``tol`` bounds the constrained gradient in the metric norm relative to the energy,
     sqrt(g_L . H g_L / E): the predicted relative energy decrease of a Newton step is tol^2 / 2.
     ``points_per_span``: Gauss-Legendre points per knot span of the area and gravity terms (default:
-    the degree); the volume always gets its exact rule.
+    the degree); the volume always gets its exact rule. On grids of ``_AREA_GRADIENT_POINTS`` control
+    points and more, the volume's gradient (not the volume, which the constraint holds exactly)
+    comes from the area rule while the residual is large: its error there (1e-9 to 1e-5 of the
+    gradient, largest where a rough start bends) is far below what the step can use, and it saves
+    the volume rule's adjoint pass (a millisecond of a 64 x 64 step). Near the tolerance, or should
+    the residual stop falling, the exact gradient takes over; convergence is always decided with it.
     """
 
     method = "default"
@@ -75,6 +85,9 @@ class EquilibriumSolver(Stepper):
         self._assembler: MetricAssembler | None = None
         self.model: EnergyModel | None = None
         self._evaluated: np.ndarray | None = None
+        self._area_gradient = droplet.shape[0] * droplet.shape[1] >= _AREA_GRADIENT_POINTS
+        self._recent: list[float] = []  # residuals of the latest steps taken with the area rule's gradient
+        self._floor: float | None = None  # the residual the area rule's gradient error alone would leave
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
@@ -91,6 +104,7 @@ class EquilibriumSolver(Stepper):
         if getattr(self, "model", None) is None or droplet.lofter is not self.state.lofter:
             self.model = EnergyModel(droplet, self.points_per_span)
         self.state = droplet
+        self._floor, self._recent = None, []  # a new grid: the area rule's error is measured again
         P = droplet.control_points
         if droplet.layout == "polar":
             P = flatten_apex_ring(P)
@@ -115,7 +129,8 @@ class EquilibriumSolver(Stepper):
         self.lbfgs = MetricLBFGS(self.memory)
         self.spacing = _grid_spacing(self.state.points)
         current = getattr(self, "eval", None)
-        if current is not None and self._evaluated is self.P and current.grad_volume is not None:
+        if (current is not None and self._evaluated is self.P and current.grad_volume is not None
+                and current.exact_volume_gradient):
             grad_volume = current.grad_volume  # same points: the evaluation still holds
         else:  # new points (adopted): the volume restoration that follows evaluates them anyway
             grad_volume = self.model.volume_gradient(self.P)
@@ -185,7 +200,7 @@ class EquilibriumSolver(Stepper):
                                     f"{_COLLAPSED_LINE:g} of the drop's height): the drop detaches from the substrate"
                                     + (", pulled away by G < 0" if physics.gravity < 0 else "")
                                     + "; it has no equilibrium on it")
-            elif grid_quality(self.state) > self._resample_quality:
+            elif self._drift() > self._resample_quality:
                 self._try_resample()
             elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
                 self._rebase(metric=False)
@@ -199,16 +214,20 @@ class EquilibriumSolver(Stepper):
         "retry" (the memory or metric was reset), "below" (every step would sink the liquid into the
         substrate) or "stuck".
         """
-        g = self.dofs.pull_back(self.eval.grad_energy)
-        a = self.dofs.pull_back(self.eval.grad_volume)
+        g, a = self._pulled_back(self.eval)
         Hg, Ha = self.lbfgs.apply(self.metric, np.stack([g, a], axis=1)).T
         lam = (a @ Hg) / (a @ Ha)
         p = -(Hg - lam * Ha)
         slope = float((g - lam * a) @ p)
         energy = self.eval.energy
         residual = float(np.sqrt(max(-slope, 0.0) / max(abs(energy), 1e-300)))
+        if residual < self.tol and not self.eval.exact_volume_gradient:
+            self.eval.grad_volume = self.model.volume_gradient(self.P)  # decide with the exact gradient
+            self.eval.exact_volume_gradient = True
+            return self._iterate()
         if residual < self.tol:
             return residual, "converged"
+        self.model.exact_volume_gradient = not self._use_area_gradient(residual, lam)
         if 0.5 * residual * residual < _ROUNDING:  # a Newton step would gain less than E can resolve
             return residual, "rounding"
         if slope >= 0:  # the memory gave an ascent direction: drop it, take the plain metric step
@@ -243,10 +262,47 @@ class EquilibriumSolver(Stepper):
             return residual, "retry"
         return residual, "below" if below else "stuck"
 
+    def _use_area_gradient(self, residual: float, lam: float) -> bool:
+        """Whether the next gradient may take the volume's from the area rule (see the class)."""
+        if not self._area_gradient:
+            return False
+        if self._floor is None and residual < _AREA_GRADIENT_CHECK:
+            self._floor = self._area_gradient_floor(lam)
+        if self._floor is None:
+            return True  # far from the tolerance: the error is a small share of the residual
+        if residual <= max(self.tol, _AREA_GRADIENT_MARGIN * self._floor):
+            return False
+        recent = self._recent if not self.eval.exact_volume_gradient else []
+        self._recent = (recent + [residual])[-(_AREA_GRADIENT_STALL + 1):]
+        if len(self._recent) > _AREA_GRADIENT_STALL and residual > 0.5 * self._recent[0]:
+            self._area_gradient = False  # the rule's error may be what holds the residual up
+            return False
+        return True
+
+    def _area_gradient_floor(self, lam: float) -> float:
+        """The residual that the area rule's volume-gradient error alone would leave at the current
+        point: |lam| |dV_area - dV_exact|_K^-1 / sqrt(E), in the residual's units. The exact
+        gradient, computed for it, replaces the evaluation's."""
+        exact = self.model.volume_gradient(self.P)
+        area = self.eval.grad_volume if not self.eval.exact_volume_gradient else self.model.area_volume_gradient(self.P)
+        self.eval.grad_volume, self.eval.exact_volume_gradient = exact, True
+        error = self.dofs.pull_back(area - exact)
+        return abs(lam) * float(np.sqrt(max(error @ self.metric.solve(error), 0.0) / max(abs(self.eval.energy), 1e-300)))
+
+    def _pulled_back(self, ev: Evaluation) -> tuple[np.ndarray, np.ndarray]:
+        """dE/dw and dV/dw of an evaluation; an accepted step's serve the next iteration too."""
+        cached = getattr(self, "_pulled", None)
+        if cached is not None and cached[0] is ev.grad_energy and cached[1] is ev.grad_volume and cached[2] is self.dofs:
+            return cached[3], cached[4]
+        g, a = self.dofs.pull_back(ev.grad_energy), self.dofs.pull_back(ev.grad_volume)
+        self._pulled = (ev.grad_energy, ev.grad_volume, self.dofs, g, a)
+        return g, a
+
     def _accept(self, P: np.ndarray, w_new: np.ndarray, ev: Evaluation,
                 g_old: np.ndarray, a_old: np.ndarray, lam: float) -> None:
         """Take the step and store the curvature pair of the Lagrangian (at the current pressure)."""
-        y = (self.dofs.pull_back(ev.grad_energy) - g_old) - lam * (self.dofs.pull_back(ev.grad_volume) - a_old)
+        g, a = self._pulled_back(ev)
+        y = (g - g_old) - lam * (a - a_old)
         self.lbfgs.remember(w_new - self.w, y, lam)
         self._set_state(P, w_new, ev)
 
@@ -305,6 +361,19 @@ class EquilibriumSolver(Stepper):
         line = pts[-1, :, :2]  # per step: a ring of points and the apex, not the whole grid
         radius = float(np.sqrt(((line - line.mean(axis=0)) ** 2).sum(axis=1).max()))
         return radius < _COLLAPSED_LINE * float(pts[0, 0, 2])
+
+    def _drift(self) -> float:
+        """``grid_quality`` of the state, measured again only once some control point has moved
+        _QUALITY_MOTION of a spacing since the last measurement: the data points are convex
+        combinations of the control points, so none moved farther, and the slow steps near
+        convergence skip it (0.2 ms on 64 x 64)."""
+        last = getattr(self, "_quality", None)
+        if last is not None and last[1].shape == self.P.shape:
+            if np.abs(self.P - last[1]).max() < _QUALITY_MOTION * self.spacing:
+                return last[0]
+        quality = grid_quality(self.state)
+        self._quality = (quality, self.P)
+        return quality
 
     def _young_mismatch(self) -> float:
         """Largest |theta - theta_Y| (degrees) at the contact-line data points of a free line, 0 if pinned.
