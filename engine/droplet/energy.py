@@ -171,9 +171,10 @@ class EnergyModel:
             volume = float(sums[2])
         else:
             Xv, volume = restored, restored.volume
-        wetting, base_area = self._wetting(P, physics)
+        curves = list(self.boundary.curves(P))  # the contact line's nodes, for the energy and its gradient
+        wetting, base_area = self._wetting(P, curves, physics)
         ev = Evaluation(float(sums[0]), volume, G * float(sums[1]), wetting, base_area, float(sums[3]))
-        ev._pending = (P, physics, Xa, Aa, Xv, both)
+        ev._pending = (P, physics, Xa, Aa, Xv, both, curves)
         if gradient:
             self.add_gradient(ev)
         return ev
@@ -182,7 +183,7 @@ class EnergyModel:
         """Fill ``grad_energy`` and ``grad_volume`` of an evaluation made without them."""
         if ev.grad_energy is not None:
             return ev
-        P, physics, Xa, Aa, Xv, both = ev._pending
+        P, physics, Xa, Aa, Xv, both, curves = ev._pending
         if Aa is None:
             sums = np.zeros(4)
             sums[3] = np.inf
@@ -194,7 +195,7 @@ class EnergyModel:
             ev.grad_volume = self._exact_volume_gradient(Xv)
         else:  # both gradients from the area rule's nodes, pulled back together
             ev.grad_energy, ev.grad_volume = self._area_pair().pull_back(self._volume_adjoints(Xa, both))
-        ev.grad_energy += self._wetting_gradient(P, physics)
+        ev.grad_energy += self._wetting_gradient(P, curves, physics)
         ev._pending = None
         return ev
 
@@ -241,20 +242,20 @@ class EnergyModel:
         A = np.zeros((len(AREA_COMPONENTS) + len(VOLUME_COMPONENTS),) + X.shape[1:])
         return self._area_pair().pull_back(self._volume_adjoints(X, A))[1]
 
-    def _wetting(self, P: np.ndarray, physics: Physics) -> tuple[float, float]:
+    def _wetting(self, P: np.ndarray, curves: list, physics: Physics) -> tuple[float, float]:
         """Wetting energy -integral(cos theta_Y dA) over the base, and the base area."""
         base_area = 0.0
-        for _, _, w, C, T in self.boundary.curves(P):
+        for _, _, w, C, T in curves:
             base_area += 0.5 * float(np.sum(w * (C[:, 0] * T[:, 1] - C[:, 1] * T[:, 0])))
         if physics.young_angle_field is not None:
             return -self._base_integral(P, physics), base_area
         return -float(np.cos(np.radians(physics.young_angle))) * base_area, base_area
 
-    def _wetting_gradient(self, P: np.ndarray, physics: Physics) -> np.ndarray:
+    def _wetting_gradient(self, P: np.ndarray, curves: list, physics: Physics) -> np.ndarray:
         """d/dP_l of -integral over the base of f = -closed integral f(C) N_l (y', -x') dv, f = cos theta_Y."""
         grad = np.zeros(P.shape)
         flat = grad.reshape(-1, 3)
-        for index, B, w, C, T in self.boundary.curves(P):
+        for index, B, w, C, T in curves:
             wf = w * physics.cos_young(C[:, 0], C[:, 1])
             flux = np.zeros((len(C), 3))  # w f (y', -x', 0)
             np.multiply(T[:, 1], wf, out=flux[:, 0])

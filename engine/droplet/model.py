@@ -163,7 +163,10 @@ class Droplet:
         a small grid."""
         if self.layout == "polar":
             points[0] = points[0, 0]  # one apex (the rows of a collapsed control row agree to rounding)
-        points[_contact_mask(self.layout, *self.shape), 2] = 0.0
+        if self.layout == "polar":
+            points[-1, :, 2] = 0.0
+        else:
+            points[_contact_mask(self.layout, *self.shape), 2] = 0.0
         points.setflags(write=False)
         out = Droplet.__new__(Droplet)
         out.__dict__.update(self.__dict__)
