@@ -176,10 +176,11 @@ def test_span_products_with_a_repeated_knot_fall_back_to_plain_products():
 
 
 def test_volume_gradient_by_the_area_rule_approaches_the_exact_one():
-    """The area rule's volume gradient (p points per span, exact to degree 2p - 1 of the integrand's
-    3p - 1) is not exact but converges: relative to the gradient, 8e-7 on 16 x 16, 6e-8 on 32 x 32
-    and 7e-9 on 64 x 64 (the first ring's long spans at the collapsed apex keep the rate near h^3.5,
-    below a smooth patch's h^2p)."""
+    """The area rule's volume gradient, the integral of N_a (Su x Sv) with p points per span (exact
+    to degree 2p - 1 of the integrand's 3p - 1), is not exact but converges to the exact rule's
+    z-form gradient: relative to the gradient 4e-7 on 16 x 16, 3e-8 on 32 x 32 and 3e-9 on 64 x 64
+    (the first ring's long spans at the collapsed apex keep the rate near h^3.5, below a smooth
+    patch's h^2p)."""
     errors = []
     for grid in (16, 32):
         drop = spherical_cap(grid, volume=1.0, base_radius=1.0)

@@ -41,7 +41,7 @@ __all__ = ["EnergyModel", "Evaluation", "VolumeCubic", "solve_cubic_nearest", "v
 
 _RADIAL_POINTS = 24  # Gauss-Legendre points from the base centre to the contact line
 AREA_COMPONENTS = ("z", "xu", "yu", "zu", "xv", "yv", "zv")
-_VOLUME_IN_AREA = tuple(AREA_COMPONENTS.index(c) for c in VOLUME_COMPONENTS)
+NORMAL_COMPONENTS = ("x", "y", "z")  # W (Su x Sv) at the area rule's nodes: the volume's adjoints there
 
 
 def volume_points_per_span(degree: int) -> int:
@@ -161,7 +161,7 @@ class EnergyModel:
         """
         G = physics.gravity
         Xa = self.area_grid.values(P)
-        Aa, both = self._adjoints(Xa) if restored is not None else (None, None)
+        Aa = self._adjoints(Xa) if restored is not None else None
         sums = np.zeros(4)  # area, integral z^2 J / 2, volume, lowest z
         sums[3] = np.inf
         _blockwise(_area_block, self.area_grid, Xa, Aa, sums, G)
@@ -174,7 +174,7 @@ class EnergyModel:
         curves = list(self.boundary.curves(P))  # the contact line's nodes, for the energy and its gradient
         wetting, base_area = self._wetting(P, curves, physics)
         ev = Evaluation(float(sums[0]), volume, G * float(sums[1]), wetting, base_area, float(sums[3]))
-        ev._pending = (P, physics, Xa, Aa, Xv, both, curves)
+        ev._pending = (P, physics, Xa, Aa, Xv, curves)
         if gradient:
             self.add_gradient(ev)
         return ev
@@ -183,46 +183,35 @@ class EnergyModel:
         """Fill ``grad_energy`` and ``grad_volume`` of an evaluation made without them."""
         if ev.grad_energy is not None:
             return ev
-        P, physics, Xa, Aa, Xv, both, curves = ev._pending
+        P, physics, Xa, Aa, Xv, curves = ev._pending
         if Aa is None:
             sums = np.zeros(4)
             sums[3] = np.inf
-            Aa, both = self._adjoints(Xa)
+            Aa = self._adjoints(Xa)
             _blockwise(_area_block, self.area_grid, Xa, Aa, sums, physics.gravity)
-        ev.exact_volume_gradient = both is None
-        if both is None:
+        ev.exact_volume_gradient = len(Aa) == len(AREA_COMPONENTS)
+        if ev.exact_volume_gradient:
             ev.grad_energy = self.area_grid.pull_back(Aa)
             ev.grad_volume = self._exact_volume_gradient(Xv)
         else:  # both gradients from the area rule's nodes, pulled back together
-            ev.grad_energy, ev.grad_volume = self._area_pair().pull_back(self._volume_adjoints(Xa, both))
+            ev.grad_energy, ev.grad_volume = self._area_pair().pull_back(Aa)
         ev.grad_energy += self._wetting_gradient(P, curves, physics)
         ev._pending = None
         return ev
 
-    def _adjoints(self, Xa: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
-        """Room for the area's adjoints (7, Qv, Qu) and, while the volume's gradient comes from the
-        area rule, the room for both (12, Qv, Qu) that the area's are the first part of."""
-        if self.exact_volume_gradient:
-            return np.empty_like(Xa), None
-        both = np.empty((len(AREA_COMPONENTS) + len(VOLUME_COMPONENTS),) + Xa.shape[1:])
-        return both[:len(AREA_COMPONENTS)], both
+    def _adjoints(self, Xa: np.ndarray) -> np.ndarray:
+        """Room for the area's adjoints (7, Qv, Qu), and while the volume's gradient comes from the
+        area rule for the volume's after them (10, Qv, Qu): the area kernel fills both."""
+        extra = 0 if self.exact_volume_gradient else len(NORMAL_COMPONENTS)
+        return np.empty((len(AREA_COMPONENTS) + extra,) + Xa.shape[1:])
 
     def _area_pair(self) -> QuadratureGrid:
         """The area rule's nodes with the area's components and then the volume's, feeding two gradients."""
         if self._pair_grid is None:
             lofter, p, ng = self._area_args
-            outputs = (0,) * len(AREA_COMPONENTS) + (1,) * len(VOLUME_COMPONENTS)
-            self._pair_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS + VOLUME_COMPONENTS, outputs)
+            outputs = (0,) * len(AREA_COMPONENTS) + (1,) * len(NORMAL_COMPONENTS)
+            self._pair_grid = QuadratureGrid(lofter, p, self.shape, ng, AREA_COMPONENTS + NORMAL_COMPONENTS, outputs)
         return self._pair_grid
-
-    def _volume_adjoints(self, Xa: np.ndarray, A: np.ndarray) -> np.ndarray:
-        """Fill A[7:] with the volume's adjoints at the area rule's nodes Xa; returns A."""
-        grid = self.area_grid
-        Av = A[len(AREA_COMPONENTS):]
-        sums = np.zeros(4)
-        for blk in grid.blocks:
-            _volume_block([Xa[k, blk] for k in _VOLUME_IN_AREA], grid.W[blk], Av[:, blk], sums)
-        return A
 
     def _exact_volume_gradient(self, Xv: "np.ndarray | Restored") -> np.ndarray:
         """dV/dP from the volume rule's nodal values (formed block by block from a restoring cubic's)."""
@@ -236,11 +225,15 @@ class EnergyModel:
         return grid.pull_back(Av)
 
     def area_volume_gradient(self, P: np.ndarray, Xa: np.ndarray | None = None) -> np.ndarray:
-        """dV/dP by the area rule (not exact: its error falls like h^2p), from its nodal values Xa
-        of P when known. A 64 x 64 step saves a millisecond: the volume rule has 2.7x the nodes."""
+        """dV/dP by the area rule, from its nodal values Xa of P when known: the integral of
+        N_a (Su x Sv) du dv (the first variation of the volume; the same as the exact rule's
+        gradient when both are exact), which is not exact with p points per span but costs three
+        value components at nodes the step evaluates anyway (a millisecond less on 64 x 64)."""
         X = self.area_grid.values(P) if Xa is None else Xa
-        A = np.zeros((len(AREA_COMPONENTS) + len(VOLUME_COMPONENTS),) + X.shape[1:])
-        return self._area_pair().pull_back(self._volume_adjoints(X, A))[1]
+        A = np.empty((len(AREA_COMPONENTS) + len(NORMAL_COMPONENTS),) + X.shape[1:])
+        sums = np.zeros(4)
+        _blockwise(_area_block, self.area_grid, X, A, sums, 0.0)
+        return self._area_pair().pull_back(A)[1]
 
     def _wetting(self, P: np.ndarray, curves: list, physics: Physics) -> tuple[float, float]:
         """Wetting energy -integral(cos theta_Y dA) over the base, and the base area."""
@@ -307,13 +300,15 @@ def _area_block(X: np.ndarray, W: np.ndarray, A: np.ndarray | None, sums: np.nda
     """Add a row block's area and integral of z^2 J / 2 to sums[0:2], its lowest z to sums[3], and
     their adjoints into A.
 
-    X (7, rows, Qu) holds z and the tangents (``AREA_COMPONENTS``), W the weights. A (7, rows, Qu)
-    receives d(area + G z^2 J / 2)/d(component), weights included: d|n|/dSu = Sv x n/|n| and
+    X (7, rows, Qu) holds z and the tangents (``AREA_COMPONENTS``), W the weights. A (7 or 10, rows, Qu)
+    receives W (Su x Sv) in its last three (``NORMAL_COMPONENTS``) when it has ten, and in its first seven d(area + G z^2 J / 2)/d(component), weights included: d|n|/dSu = Sv x n/|n| and
     d|n|/dSv = n/|n| x Su for the area, dJ/dSu = (y_v, -x_v, 0), dJ/dSv = (-y_u, x_u, 0) for gravity.
     """
     z, xu, yu, zu, xv, yv, zv = X
     Su, Sv = X[1:4], X[4:7]
     n = cross(Su, Sv)  # (nx, ny, J)
+    if A is not None and len(A) > 7:  # the volume's adjoints on these nodes, W (Su x Sv)
+        np.multiply(n, W, out=A[7:10])
     J = n[2]
     dA = n[0] * n[0]
     dA += n[1] * n[1]

@@ -1,8 +1,8 @@
 """The surface's height and tangents at a Gauss-Legendre grid, and the adjoint map back.
 
-The energy needs a few numbers per quadrature node: the height z and components of the tangents
-Su, Sv. Each is linear in the control points P: B_v P_c B_u^T with the values or derivatives of
-the basis at the nodes. ``QuadratureGrid.values(P)`` computes the chosen components with one
+The energy needs a few numbers per quadrature node: the height z (or another coordinate) and
+components of the tangents Su, Sv. Each is linear in the control points P: B_v P_c B_u^T with
+the values or derivatives of the basis at the nodes. ``QuadratureGrid.values(P)`` computes the chosen components with one
 product per direction, each a batched product span by span (``span_products``); ``pull_back``
 maps derivatives by those nodal numbers (adjoints) back to a derivative by P with the transposed
 products.
@@ -22,7 +22,7 @@ from .span_products import SpanProducts
 BLOCK_NODES = 12288
 
 # component name -> (coordinate, derivative direction): S, Su or Sv
-_KINDS = {"z": (2, "S"), "xu": (0, "Su"), "yu": (1, "Su"), "zu": (2, "Su"),
+_KINDS = {"x": (0, "S"), "y": (1, "S"), "z": (2, "S"), "xu": (0, "Su"), "yu": (1, "Su"), "zu": (2, "Su"),
           "xv": (0, "Sv"), "yv": (1, "Sv"), "zv": (2, "Sv")}
 
 
