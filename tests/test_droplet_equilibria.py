@@ -143,22 +143,27 @@ def test_coarse_grid_free_line_recedes_to_the_young_angle(degree):
 def test_a_wrong_area_rule_volume_gradient_cannot_change_the_result(monkeypatch):
     """On large grids the solver may take the volume's gradient from the area rule while the
     residual is large; convergence is decided with the exact one. With that gradient made wrong by
-    1e-4 (a hundred times its real error) the relaxation must end where the exact one does."""
+    1e-4 (a thousand times its real error on a smooth cap) the relaxation must end where the
+    exact one does."""
     from engine.droplet.energy import EnergyModel
     from engine.droplet.solvers import equilibrium
     drop = spherical_cap(32, base_radius=1.0, volume=1.0)
     reference = relaxed(drop)
-    exact_area = EnergyModel.area_volume_gradient
+    real_pair = EnergyModel._area_pair
     calls = []
 
-    def wrong(self, P, Xa=None):
-        calls.append(1)
-        g = exact_area(self, P, Xa)
-        return g * (1.0 + 1e-4 * np.cos(np.arange(g.size)).reshape(g.shape))
+    class WrongVolumeGradient:
+        def __init__(self, grid):
+            self.grid = grid
 
-    monkeypatch.setattr(EnergyModel, "area_volume_gradient", wrong)
+        def pull_back(self, adjoints):
+            calls.append(1)
+            energy, volume = self.grid.pull_back(adjoints)
+            return energy, volume * (1.0 + 1e-4 * np.cos(np.arange(volume.size)).reshape(volume.shape))
+
+    monkeypatch.setattr(EnergyModel, "_area_pair", lambda self: WrongVolumeGradient(real_pair(self)))
     solver = relaxed(drop)
-    assert calls, "the area rule was not used on 32 x 32"
+    assert len(calls) > 3, "the area rule was not used on 32 x 32"
     assert equilibrium._AREA_GRADIENT_POINTS <= 32 * 32
     assert solver.eval.exact_volume_gradient
     assert_rel(solver.diagnostics.apex_height, cap_height(1.0, 1.0), 1e-4)
