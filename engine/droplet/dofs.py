@@ -27,7 +27,9 @@ from .model import Droplet
 
 def _outward_in_plane(tangent: np.ndarray) -> np.ndarray:
     """Outward horizontal normal (y', -x', 0) of a counter-clockwise contact line with tangent C'."""
-    return unit(np.stack([tangent[..., 1], -tangent[..., 0], np.zeros(tangent.shape[:-1])], axis=-1))
+    out = np.zeros(tangent.shape)
+    out[..., 0], out[..., 1] = tangent[..., 1], -tangent[..., 0]
+    return unit(out)
 
 
 def _apex_normal(droplet: Droplet, net: np.ndarray) -> np.ndarray:
@@ -39,10 +41,10 @@ def _apex_normal(droplet: Droplet, net: np.ndarray) -> np.ndarray:
     """
     bases = lofting_bases(droplet.lofter)
     Bu, _ = bases.at_control
-    row = np.tensordot(Bu[1, 0], net, axes=1)  # (nv, 3): d/du of the net at u = 0 (the apex row)
+    row = (Bu[1, 0] @ net.reshape(net.shape[0], -1)).reshape(-1, 3)  # (nv, 3): d/du of the net at u = 0
     su, suv = (bases.apex_v @ row).transpose(0, 2, 1)  # (3, APEX_AZIMUTHS) each
-    mean = normalize(cross(su, suv)).mean(axis=1)
-    return mean / np.linalg.norm(mean)
+    mean = normalize(cross(su, suv)).sum(axis=1)
+    return mean / np.sqrt(mean @ mean)
 
 
 def motion_directions(droplet: Droplet, at: str = "data") -> tuple[np.ndarray, np.ndarray]:
@@ -96,7 +98,7 @@ def flatten_apex_ring(P: np.ndarray) -> np.ndarray:
     """
     P = np.array(P)
     r = P[1] - P[0, 0]
-    normal = np.linalg.svd(r, full_matrices=False)[2][-1]
+    normal = np.linalg.eigh(r.T @ r)[1][:, 0]  # least variance: the smallest eigenvalue's vector
     P[1] -= np.outer(r @ normal, normal)
     return P
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..geometry.fundamental_forms import cross
+from ..geometry.fundamental_forms import cross, cross_last
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
 from ..nurbs.validation import check_integer
@@ -145,7 +145,7 @@ class EnergyModel:
         row1 = np.einsum("k,klc->lc", self._line_u[1], P)  # d/du at u = 1
         su = np.einsum("jl,lc->jc", self._line_v[0], row1)
         sv = np.einsum("jl,lc->jc", self._line_v[1], row0)
-        n = np.cross(su, sv)
+        n = cross_last(su, sv)
         return np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2])
 
     # ------------------------------------------------------------------ energy
