@@ -88,6 +88,7 @@ class EquilibriumSolver(Stepper):
         self._area_gradient = droplet.shape[0] * droplet.shape[1] >= _AREA_GRADIENT_POINTS
         self._recent: list[float] = []  # residuals of the latest steps taken with the area rule's gradient
         self._floor: float | None = None  # the residual the area rule's gradient error alone would leave
+        self._pair: tuple | None = None  # (s, g_old, a_old, lam) of an accepted step whose gradient is deferred
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
         self._adopt(droplet)
         self._restore_volume()
@@ -126,11 +127,13 @@ class EquilibriumSolver(Stepper):
             self._metric_age = 0
         self.P_ref = self.P.copy()
         self.w = np.zeros(self.dofs.size)
+        self._pair = None  # the memory restarts: a deferred step's pair is not needed
         self.lbfgs = MetricLBFGS(self.memory)
         self.spacing = _grid_spacing(self.state.points)
         current = getattr(self, "eval", None)
-        if (current is not None and self._evaluated is self.P and current.grad_volume is not None
-                and current.exact_volume_gradient):
+        if current is not None and self._evaluated is self.P:
+            self.model.add_gradient(current)  # a deferred step's gradient (nothing if it has one)
+        if current is not None and self._evaluated is self.P and current.exact_volume_gradient:
             grad_volume = current.grad_volume  # same points: the evaluation still holds
         else:  # new points (adopted): the volume restoration that follows evaluates them anyway
             grad_volume = self.model.volume_gradient(self.P)
@@ -214,7 +217,7 @@ class EquilibriumSolver(Stepper):
         "retry" (the memory or metric was reset), "below" (every step would sink the liquid into the
         substrate) or "stuck".
         """
-        g, a = self._pulled_back(self.eval)
+        g, a = self._gradients()
         Hg, Ha = self.lbfgs.apply(self.metric, np.stack([g, a], axis=1)).T
         lam = (a @ Hg) / (a @ Ha)
         p = -(Hg - lam * Ha)
@@ -253,7 +256,6 @@ class EquilibriumSolver(Stepper):
                     step *= 0.5
                     continue
                 if np.isfinite(trial.energy) and trial.energy <= energy + _ARMIJO * step * slope:
-                    self.model.add_gradient(trial)
                     self._accept(P, self.w + step * p + t * self.h, trial, g, a, lam)
                     return residual, "stepped"
             step *= 0.5
@@ -289,22 +291,23 @@ class EquilibriumSolver(Stepper):
         error = self.dofs.pull_back(area - exact)
         return abs(lam) * float(np.sqrt(max(error @ self.metric.solve(error), 0.0) / max(abs(self.eval.energy), 1e-300)))
 
-    def _pulled_back(self, ev: Evaluation) -> tuple[np.ndarray, np.ndarray]:
-        """dE/dw and dV/dw of an evaluation; an accepted step's serve the next iteration too."""
-        cached = getattr(self, "_pulled", None)
-        if cached is not None and cached[0] is ev.grad_energy and cached[1] is ev.grad_volume and cached[2] is self.dofs:
-            return cached[3], cached[4]
-        g, a = self.dofs.pull_back(ev.grad_energy), self.dofs.pull_back(ev.grad_volume)
-        self._pulled = (ev.grad_energy, ev.grad_volume, self.dofs, g, a)
-        return g, a
-
     def _accept(self, P: np.ndarray, w_new: np.ndarray, ev: Evaluation,
                 g_old: np.ndarray, a_old: np.ndarray, lam: float) -> None:
-        """Take the step and store the curvature pair of the Lagrangian (at the current pressure)."""
-        g, a = self._pulled_back(ev)
-        y = (g - g_old) - lam * (a - a_old)
-        self.lbfgs.remember(w_new - self.w, y, lam)
+        """Take the step; its gradient and curvature pair wait until the next iteration needs them
+        (``_gradients``): a step after which the grid is resampled never computes them."""
+        self._pair = (w_new - self.w, g_old, a_old, lam)
         self._set_state(P, w_new, ev)
+
+    def _gradients(self) -> tuple[np.ndarray, np.ndarray]:
+        """dE/dw and dV/dw at the current point, completing a deferred step: its gradients and the
+        curvature pair of the Lagrangian at the step's pressure, y = dg - lam da."""
+        ev = self.model.add_gradient(self.eval)
+        g, a = self.dofs.pull_back(ev.grad_energy), self.dofs.pull_back(ev.grad_volume)
+        if self._pair is not None:
+            s, g_old, a_old, lam = self._pair
+            self._pair = None
+            self.lbfgs.remember(s, (g - g_old) - lam * (a - a_old), lam)
+        return g, a
 
     def _try_resample(self) -> bool:
         """Redistribute the data points on the current surface and keep the new grid only if it pays.
