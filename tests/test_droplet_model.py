@@ -173,6 +173,33 @@ def test_resampling_puts_points_back_at_their_target_angles_on_the_surface():
     assert abs(again.surface.volume() / drop.surface.volume() - 1) < 1e-4
 
 
+def test_resampling_leaves_a_direction_that_is_on_target(monkeypatch):
+    """A hemisphere at skewed polar angles has drifted along its meridians only: resampling moves
+    the rows back and leaves the rings (already at equal azimuth steps) alone; turning the rings
+    instead leaves the meridians alone. Either way the grid ends on target."""
+    import importlib
+    from engine.droplet import grid_quality
+    from engine.droplet.model import Droplet, Physics
+    from engine.grids import polar_angles, spherical_cap_polar_grid
+    resample_module = importlib.import_module("engine.droplet.resample")
+    m = n = 16
+    target, phi = polar_angles(m, n)
+    calls = []
+    for name in ("_redistribute_along_u", "_redistribute_along_v"):
+        real = getattr(resample_module, name)
+        monkeypatch.setattr(resample_module, name, lambda *a, _real=real, _name=name, **k: calls.append(_name) or _real(*a, **k))
+    skewed = Droplet(spherical_cap_polar_grid(m, n, 1.0, np.pi / 2, s=target ** 1.4, phi=phi), "polar", 3,
+                     Physics(volume=2 * np.pi / 3))
+    again = resample(skewed)
+    assert calls == ["_redistribute_along_u"] and grid_quality(again) < 0.03 < grid_quality(skewed)
+    calls.clear()
+    turn = phi + 0.3 * (2 * np.pi / n) * np.sin(2 * phi)  # uneven azimuth steps, the same on every ring
+    turned = Droplet(spherical_cap_polar_grid(m, n, 1.0, np.pi / 2, s=target, phi=turn), "polar", 3,
+                     Physics(volume=2 * np.pi / 3, contact_line="free"))  # a pinned line would keep its steps
+    again = resample(turned)
+    assert calls == ["_redistribute_along_v"] and grid_quality(again) < 0.03 < grid_quality(turned)
+
+
 def test_a_leaning_drop_resamples_to_an_untwisted_grid():
     """Shear a cap so its apex stands off the base centre by more than the first rings' radii: each
     ring's azimuths are taken around its own centre, so resampling leaves no twist to trigger the

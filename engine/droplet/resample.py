@@ -4,7 +4,8 @@ Relaxation moves points along normals; large shape changes (a contact line sprea
 stretch some rows and squeeze others, and then the spline between them - its normals, curvature
 and contact angle - degrades, worst at the contact line. Resampling places the points again at
 their target arc-length fractions along the iso-curves of the current surface (meridians, then
-rows around the azimuth), and computes new parameters and knots for them. A pinned contact line
+rows around the azimuth; a direction already on target is skipped: a drop that spreads or
+recedes evenly drifts along its meridians only), and computes new parameters and knots for them. A pinned contact line
 keeps its points exactly; the shape changes only by the interpolation error (the caller restores
 the volume).
 
@@ -120,12 +121,22 @@ def _twist(droplet: Droplet) -> float:
 
 def grid_quality(droplet: Droplet) -> float:
     """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
-    tu, tv, local_u, local_v = _targets(droplet.layout, *droplet.shape, droplet.clustering)
+    return max(_drift_along_u(droplet), _drift_along_v(droplet))
+
+
+def _drift_along_u(droplet: Droplet) -> float:
+    """grid_quality along the u iso-curves (the meridians of a polar grid)."""
+    tu, _, local_u, _ = _targets(droplet.layout, *droplet.shape, droplet.clustering)
+    return _deviation(_fractions(droplet.points.transpose(2, 1, 0), False), tu, local_u)
+
+
+def _drift_along_v(droplet: Droplet) -> float:
+    """grid_quality along the v iso-curves (the rings of a polar grid, and their twist)."""
+    _, tv, _, local_v = _targets(droplet.layout, *droplet.shape, droplet.clustering)
     coords = droplet.points.transpose(2, 0, 1)  # (3, m, n)
-    polar = droplet.layout == "polar"
-    du = _deviation(_fractions(np.swapaxes(coords, 1, 2), False), tu, local_u)  # along the meridians
-    dv = _deviation(_fractions(coords[:, 1:] if polar else coords, polar), tv, local_v)
-    return max(du, dv, _twist(droplet) if polar else 0.0)
+    if droplet.layout != "polar":
+        return _deviation(_fractions(coords, False), tv, local_v)
+    return max(_deviation(_fractions(coords[:, 1:], True), tv, local_v), _twist(droplet))
 
 
 def _interp_rows(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
@@ -219,6 +230,8 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     return pts
 
 
+ON_TARGET = 0.03  # points this close to their targets (in spacings) count as on target: a direction
+                  # whose points all are is left as it is, and a converged grid must be
 PARAMETER_TOLERANCE = 0.1  # keep the lofting while the new chord parameters move less than this
                            # fraction of the smallest parameter step
 
@@ -235,10 +248,14 @@ def resample(droplet: Droplet) -> Droplet:
     tu, tv = target_fractions(droplet)
     pinned = droplet.physics.pinned
     polar = droplet.layout == "polar"
-    pts = _redistribute_along_u(droplet, tu, keep_ends=pinned or not polar)
-    step1 = droplet._moved(pts)
+    if _drift_along_u(droplet) <= ON_TARGET:
+        step1 = droplet  # the meridians are on target already
+    else:
+        step1 = droplet._moved(_redistribute_along_u(droplet, tu, keep_ends=pinned or not polar))
     m = droplet.shape[0]
-    if polar:
+    if _drift_along_v(step1) <= ON_TARGET:
+        pts = np.array(step1.points)  # the rings are on target (an axisymmetric motion moves along u)
+    elif polar:
         rows = slice(1, m - 1 if pinned else m)
         anchor = float(_azimuth(step1.points[-1, 0], base_center(step1)))
         pts = _redistribute_along_v(step1, tv, rows, closed=True, anchor=anchor)
