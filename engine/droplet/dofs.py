@@ -177,7 +177,7 @@ class NormalDofs:
         weights[..., 0] = 1.0
         self._tilts = None
         if polar:
-            apex_dir = unit(directions[0].mean(axis=0))
+            apex_dir = unit(directions[0].sum(axis=0))
             directions[0] = directions[1] = apex_dir
             P = droplet.control_points
             r = P[1] - P[0, 0]

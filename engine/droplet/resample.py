@@ -61,7 +61,7 @@ def target_fractions(droplet: Droplet) -> tuple[np.ndarray, np.ndarray]:
 def _fractions(coords: np.ndarray, closed: bool) -> np.ndarray:
     """Chord-length fractions of points along the last axis, coordinates first: (3, ..., k) -> (..., k)."""
     pts = np.concatenate([coords, coords[..., :1]], axis=-1) if closed else coords
-    d = np.diff(pts, axis=-1)
+    d = pts[..., 1:] - pts[..., :-1]
     steps = np.sqrt(np.einsum("i...,i...->...", d, d))  # one pass, not three products and two sums
     cum = np.empty(pts.shape[1:])
     cum[..., 0] = 0.0
@@ -83,7 +83,7 @@ def _azimuth(points: np.ndarray, center: np.ndarray) -> np.ndarray:
 def base_center(droplet: Droplet) -> np.ndarray:
     """Mean (x, y) of the contact-line points: the axis the polar grid's rows turn around."""
     line = droplet.points[-1] if droplet.layout == "polar" else droplet.points[droplet.contact_mask]
-    return line[:, :2].mean(axis=0)
+    return line[:, :2].sum(axis=0) / len(line)
 
 
 def ring_centers(points: np.ndarray) -> np.ndarray:
@@ -92,13 +92,13 @@ def ring_centers(points: np.ndarray) -> np.ndarray:
     Azimuths of a ring are taken around its own centre: a ring near the apex of a drop that leans
     to one side does not go round the base centre at all.
     """
-    return points[..., :2].mean(axis=-2)
+    return points[..., :2].sum(axis=-2) / points.shape[-2]
 
 
 def _curve_centroids(coords: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(x, y) centroids, by arc length, of densely sampled closed curves (3, r, F) -> (r, 1) each."""
     mid = 0.5 * (coords[:2, :, 1:] + coords[:2, :, :-1])
-    d = np.diff(coords, axis=-1)
+    d = coords[..., 1:] - coords[..., :-1]
     w = np.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
     total = np.maximum(w.sum(axis=-1, keepdims=True), 1e-300)
     return (mid[0] * w).sum(-1, keepdims=True) / total, (mid[1] * w).sum(-1, keepdims=True) / total

@@ -7,6 +7,7 @@ StepRecord per step) and ``diagnostics`` (the full set, computed on demand) afte
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass
 from typing import Callable
@@ -105,6 +106,7 @@ class Stepper:
     def _record(self, residual: float) -> StepRecord:
         energy, volume = self._energy_volume()
         target = self.state.physics.volume
-        angle = float(np.degrees(np.mean(self._contact_angles())))
+        angles = self._contact_angles()
+        angle = math.degrees(float(angles.sum()) / angles.size)
         return StepRecord(self.steps, energy, volume, (volume - target) / target, angle, float(residual),
                           self.wall_s)

@@ -362,7 +362,7 @@ class EquilibriumSolver(Stepper):
             return False
         pts = self.state.points
         line = pts[-1, :, :2]  # per step: a ring of points and the apex, not the whole grid
-        radius = float(np.sqrt(((line - line.mean(axis=0)) ** 2).sum(axis=1).max()))
+        radius = float(np.sqrt(((line - line.sum(axis=0) / len(line)) ** 2).sum(axis=1).max()))
         return radius < _COLLAPSED_LINE * float(pts[0, 0, 2])
 
     def _drift(self) -> float:
