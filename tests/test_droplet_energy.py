@@ -134,10 +134,15 @@ def test_nearest_cubic_root():
 @pytest.mark.parametrize("shape", [("cap", 64, 3), ("cap", 12, 3), ("cap", 8, 5), ("cap", 10, 2),
                                    ("dome", 9, 3), ("dome", 20, 4)])
 @pytest.mark.parametrize("ng", [2, 5])
-def test_span_products_equal_the_basis_matrices(shape, ng):
+@pytest.mark.parametrize("windowed", [True, False])
+def test_span_products_equal_the_basis_matrices(shape, ng, windowed, monkeypatch):
     """Forward and transposed products by spans (strided windows, periodic wrap, open ends, and
-    the plain fallback of few spans) against the basis matrices of A2.3, orders mixed per component."""
+    the plain fallback of few spans or rows) against the basis matrices of A2.3, orders mixed per
+    component; ``windowed`` makes every grid take the windows that it can."""
+    from engine.droplet import span_products
     from engine.droplet.span_products import SpanProducts
+    if windowed:
+        monkeypatch.setattr(span_products, "DENSE_ROWS", 0)
     from engine.nurbs.basis import basis_matrices
     from engine.nurbs.quadrature import span_rule
     kind, grid, p = shape

@@ -15,7 +15,8 @@ product on a 64 x 64 droplet's volume rule). ``right`` and ``right_transposed`` 
 products from the right, X B^T and Y B, for the u stage, whose samples are rows. A periodic
 direction (folded onto its n distinct control rows) wraps: the forward input gets p rows appended
 (``pad``), the backward's first p rows add the end of A. Rows near the ends take two small dense
-products. A repeated knot, or fewer than 2p spans, falls back to plain dense products. Arrays are
+products. A repeated knot, fewer than 2p spans or at most ``DENSE_ROWS`` control rows fall back
+to plain dense products. Arrays are
 component-major: (k, rows, M), one basis order (value or derivative) per component k.
 """
 from __future__ import annotations
@@ -23,6 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..nurbs.basis import _ders_basis, _find_span
+
+
+DENSE_ROWS = 16  # up to this many control rows a plain dense product is faster (10 x 10: 2x)
 
 
 def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
@@ -69,9 +73,10 @@ class SpanProducts:
         for r in range(p + 1):
             BT[:, index[:, r, None], node] += blocks[..., r]
         consecutive = np.array_equal(index[:, 0], np.arange(S)) and S == (count if periodic else count - p)
-        # plain dense products when spans repeat a start (a repeated knot) or are too few to have
-        # interior rows apart from the head and end rows
-        self._dense = BT if not consecutive or S < 2 * p else None
+        # plain dense products when spans repeat a start (a repeated knot), are too few to have
+        # interior rows apart from the head and end rows, or so few that one dense product costs
+        # less than the windowed product's four calls
+        self._dense = BT if not consecutive or S < 2 * p or count <= DENSE_ROWS else None
         if self._dense is None:
             rows = np.arange(p, S)  # interior rows l: their nodes are the window (l - p) ng .. (l + 1) ng
             window = (rows[:, None] - p) * ng + np.arange((p + 1) * ng)
