@@ -54,13 +54,8 @@ class QuadratureGrid:
         # each output: components may feed different gradients, pulled back together)
         out = np.zeros(len(kinds), dtype=int) if outputs is None else np.asarray(outputs)
         self._outputs = int(out.max()) + 1
-        self._gather = []
-        for order in (0, 1):
-            combine = np.zeros((3 * self._outputs, len(kinds)))
-            picked = np.flatnonzero(self._u_order == order)
-            combine[3 * out[picked] + self._coords[picked], picked] = 1.0
-            if picked.size:
-                self._gather.append((order, combine))
+        self._combine = np.zeros((2, 3 * self._outputs, len(kinds)))  # [u order, (output, coordinate), k]
+        self._combine[self._u_order, 3 * out + self._coords, np.arange(len(kinds))] = 1.0
         self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order)
 
     def values(self, P: np.ndarray) -> np.ndarray:
@@ -68,10 +63,9 @@ class QuadratureGrid:
         nu, nv = self.shape
         Qu = self.nodes_u.size
         Pt = np.ascontiguousarray(P.transpose(1, 2, 0)).reshape(nv * 3, nu)  # rows (l, c)
-        T = [self._u.right(Pt, order).reshape(nv, 3, Qu) for order in (0, 1)]  # u-contracted: T[l, c, i]
+        T = self._u.right_all(Pt).reshape(2, nv, 3, Qu)  # u-contracted, value and d/du: T[order, l, c, i]
         stacked = np.empty((len(self.components), nv + self._v.pad, Qu))
-        for k, (c, order) in enumerate(zip(self._coords, self._u_order)):
-            stacked[k, :nv] = T[order][:, c]
+        stacked[:, :nv] = T[self._u_order, :, self._coords]
         return self._v.forward(stacked)
 
     def pull_back(self, adjoints: np.ndarray) -> np.ndarray:
@@ -84,8 +78,7 @@ class QuadratureGrid:
         Qu = self.nodes_u.size
         rows = 3 * self._outputs * nv
         U = self._v.backward(adjoints).reshape(len(self.components), -1)  # (k, nv Qu)
-        grad = np.zeros((rows, nu))  # rows (output, coordinate, control column)
-        for order, combine in self._gather:
-            grad += self._u.right_transposed((combine @ U).reshape(rows, Qu), order)
+        summed = np.matmul(self._combine, U).reshape(2, rows, Qu)  # per u order: rows (output, coordinate, l)
+        grad = self._u.right_transposed_sum(summed)
         grad = np.ascontiguousarray(grad.reshape(self._outputs, 3, nv, nu).transpose(0, 3, 2, 1))
         return grad[0] if self._outputs == 1 else grad

@@ -118,19 +118,38 @@ class SpanProducts:
             np.matmul(self._end, A[:, Q - p * ng:], out=out[:, S:])
         return out
 
-    def right(self, X: np.ndarray, k: int) -> np.ndarray:
-        """X B_k^T for an open direction: X (R, count) -> (R, S ng), the basis of component k."""
+    def right(self, X: np.ndarray, k: int, out: np.ndarray | None = None) -> np.ndarray:
+        """X B_k^T for an open direction: X (R, count) -> (R, S ng), the basis of component k
+        (into ``out``, C-contiguous (R, S ng), when given)."""
         if self._dense is not None:
-            return X @ self._dense[k]
+            return np.matmul(X, self._dense[k], out=out)
         if self.periodic:
             raise ValueError("right products are for open directions")
         R = X.shape[0]
         X = np.ascontiguousarray(X)
         sr, sc = X.strides
         view = _windows(X, (self.spans, R, self.width), (sc, sr, sc))
-        out = np.empty((R, self.spans, self.ng))
-        np.matmul(view, self._forward_t[k], out=out.transpose(1, 0, 2))
-        return out.reshape(R, -1)
+        out = np.empty((R, self.spans * self.ng)) if out is None else out
+        np.matmul(view, self._forward_t[k], out=out.reshape(R, self.spans, self.ng).transpose(1, 0, 2))
+        return out
+
+    def right_all(self, X: np.ndarray) -> np.ndarray:
+        """X B_k^T for every component k at once: X (R, count) -> (k, R, S ng)."""
+        if self._dense is not None:
+            return np.matmul(X, self._dense)
+        out = np.empty((len(self._forward), X.shape[0], self.spans * self.ng))
+        for k in range(len(out)):
+            self.right(X, k, out[k])
+        return out
+
+    def right_transposed_sum(self, Y: np.ndarray) -> np.ndarray:
+        """sum_k Y[k] B_k: Y (k, R, S ng) -> (R, count)."""
+        if self._dense is not None:
+            return np.matmul(Y, self._dense.transpose(0, 2, 1)).sum(axis=0)
+        out = self.right_transposed(Y[0], 0)
+        for k in range(1, len(Y)):
+            out += self.right_transposed(Y[k], k)
+        return out
 
     def right_transposed(self, Y: np.ndarray, k: int) -> np.ndarray:
         """Y B_k for an open direction: Y (R, S ng) -> (R, count)."""
