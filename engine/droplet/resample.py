@@ -23,7 +23,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..grids import polar_angles
-from ..loft.parameters import row_parameters
+from ..loft.parameters import _row_parameters
 from ..nurbs.basis import _ders_basis, _find_span
 from .lofting_bases import lofting_bases
 from .model import Droplet
@@ -274,8 +274,8 @@ def resample(droplet: Droplet) -> Droplet:
 def parameters_still_fit(droplet: Droplet, points: np.ndarray) -> bool:
     """Whether the chord-length parameters of ``points`` are within tolerance of the droplet's."""
     polar = droplet.layout == "polar"
-    tu = row_parameters(np.swapaxes(points, 0, 1), "chord")
-    tv = row_parameters(points, "chord", closed=polar)
+    tu = _row_parameters(np.swapaxes(points, 0, 1), "chord", False)  # the engine's own finite points
+    tv = _row_parameters(points, "chord", polar)
     u, v = droplet.params
     step = min(np.diff(u).min(), np.diff(v).min())
     return max(np.abs(tu - u).max(), np.abs(tv - v).max()) <= PARAMETER_TOLERANCE * step

@@ -87,6 +87,12 @@ def _ders_basis(p: int, U: np.ndarray, span: np.ndarray, u: np.ndarray, order: i
         B = nxt
     ders = np.zeros((N, order + 1, p + 1))
     ders[:, 0] = B
+    if order == 1 and p >= 1:  # the first derivative straight from the last step's ratios (Eq. 2.9)
+        # N'_r = p (t_(r-1) - t_r), t_r = N_r^(p-1) / (U[s+r+1] - U[s+r+1-p]): the triangle's last temp
+        ders[:, 1, 1:] = temp
+        ders[:, 1, :-1] -= temp
+        ders[:, 1] *= p
+        return ders
     a = np.ones((N, p + 1, 1))  # a_0,0 = 1 for every r
     factor = 1.0
     for k in range(1, min(order, p) + 1):
