@@ -27,11 +27,16 @@ def find_span(degree: int, knots, u) -> np.ndarray:
     p = check_degree(degree, minimum=0)
     U, n = check_knot_vector(knots, p)
     u = finite_array(u, "u")
+    _check_domain(U, p, n, u)
+    return _find_span(p, U, n, u)
+
+
+def _check_domain(U: np.ndarray, p: int, n: int, u: np.ndarray) -> None:
+    """Parameters outside the knot domain [U[p], U[n]] (beyond rounding) raise ValueError."""
     lo, hi = U[p], U[n]
     tol = 1e-12 * max(1.0, abs(lo), abs(hi))
     if u.size and (u.min() < lo - tol or u.max() > hi + tol):
         raise ValueError(f"u must lie in the knot domain [{lo}, {hi}], got values in [{u.min()}, {u.max()}]")
-    return _find_span(p, U, n, u)
 
 
 def _find_span(p: int, U: np.ndarray, n: int, u: np.ndarray) -> np.ndarray:
@@ -145,7 +150,8 @@ def basis_matrices(degree: int, knots, u, order: int = 0, fold: int | None = Non
         if fold > n:
             raise ValueError(f"fold must be between 1 and the number of control points ({n}), got {fold}")
     u = np.atleast_1d(finite_array(u, "u")).ravel()
-    span = find_span(p, U, u)
+    _check_domain(U, p, n, u)
+    span = _find_span(p, U, n, u)
     vals = _ders_basis(p, U, span, np.clip(u, U[p], U[n]), order)
     cols = span[:, None] - p + np.arange(p + 1)
     width = n
@@ -168,9 +174,9 @@ def basis_matrices(degree: int, knots, u, order: int = 0, fold: int | None = Non
                 m.sort_indices()
         return out
     out = np.zeros((order + 1, u.size, width))
-    for k in range(order + 1):
-        if repeats:
+    if repeats:
+        for k in range(order + 1):
             np.add.at(out[k], (rows, cols), vals[:, k])
-        else:
-            out[k][rows, cols] = vals[:, k]
+    else:
+        out[:, rows, cols] = vals.transpose(1, 0, 2)
     return out
