@@ -19,6 +19,7 @@ from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as la
+from scipy.linalg.lapack import dpbtrs
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -239,6 +240,9 @@ class Metric:
             self._lu = spla.splu(sp.csc_matrix(K), permc_spec="MMD_AT_PLUS_A")  # symmetric ordering: least fill
 
     def solve(self, g: np.ndarray) -> np.ndarray:
-        if self._band is not None:
-            return la.cho_solve_banded((self._band, False), g, check_finite=False)
+        if self._band is not None:  # LAPACK's dpbtrs itself: scipy's wrapper costs more than a small solve
+            x, info = dpbtrs(self._band, g, lower=0)
+            if info != 0:
+                raise np.linalg.LinAlgError(f"metric solve: dpbtrs info {info}")
+            return x
         return self._lu.solve(g)
