@@ -33,6 +33,7 @@ from ..geometry.fundamental_forms import cross, cross_last
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_rule
 from ..nurbs.validation import check_integer
+from .lofting_bases import lofting_bases
 from .model import Droplet, Physics
 from .nodal import QuadratureGrid
 from .volume_polynomial import VOLUME_COMPONENTS, Restored, VolumeCubic, solve_cubic_nearest
@@ -133,18 +134,19 @@ class EnergyModel:
         self._pair_grid = None  # the area rule's nodes for the area's and the volume's adjoints, on demand
         self._area_args = (lofter, p, ng)
         if self.layout == "polar":  # the contact row u = 1 at the data azimuths, for per-step angles
-            fold_v = nv if lofter.periodic_v else None
-            end = np.array([lofter.knots_u[-1]])
-            self._line_u = basis_matrices(p, lofter.knots_u, end, 1)[:, 0]  # (2, nu)
-            self._line_v = basis_matrices(p, lofter.knots_v, lofter.sites[1], 1, fold=fold_v)  # (2, n, nv)
+            Bu, Bv = lofting_bases(lofter).data  # the last data row is the contact line
+            if lofter.sites[0][-1] == lofter.knots_u[-1]:
+                self._line_u = np.ascontiguousarray(Bu[:, -1])  # (2, nu)
+            else:
+                self._line_u = basis_matrices(p, lofter.knots_u, lofter.knots_u[-1:], 1)[:, 0]
+            self._line_v = Bv  # (2, n, nv)
 
     def contact_angles(self, P: np.ndarray) -> np.ndarray:
         """Contact angles (radians) at the contact-line data points of a polar grid, from P directly."""
-        # einsum, not BLAS: these products are tiny, and a threaded BLAS call costs more than them
-        row0 = np.einsum("k,klc->lc", self._line_u[0], P)  # (nv, 3): S(1, .) control row
-        row1 = np.einsum("k,klc->lc", self._line_u[1], P)  # d/du at u = 1
-        su = np.einsum("jl,lc->jc", self._line_v[0], row1)
-        sv = np.einsum("jl,lc->jc", self._line_v[1], row0)
+        nu, nv = self.shape
+        rows = (self._line_u @ P.reshape(nu, -1)).reshape(2, nv, 3)  # S(1, .) and d/du there: control rows
+        su = self._line_v[0] @ rows[1]
+        sv = self._line_v[1] @ rows[0]
         n = cross_last(su, sv)
         return np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2])
 
