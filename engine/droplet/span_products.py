@@ -29,10 +29,18 @@ from ..nurbs.basis import _ders_basis, _find_span
 DENSE_ROWS = 16  # up to this many control rows a plain dense product is faster (10 x 10: 2x)
 
 
+_RECENT: dict = {}  # the last few span bases (an energy model's area rule and its metric share one)
+
+
 def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
     """Per knot span: the control indices its basis touches (S, p + 1) and the values and first
     derivatives of those basis functions at its ng nodes (S, ng, 2, p + 1) (The NURBS Book A2.1
-    for the spans, A2.3 for the derivatives)."""
+    for the spans, A2.3 for the derivatives). Read-only arrays: the latest few are kept by value
+    of their inputs and shared."""
+    key = (degree, ng, fold, knots.tobytes(), nodes.tobytes())
+    hit = _RECENT.get(key)
+    if hit is not None:
+        return hit
     n = knots.size - degree - 1
     span = _find_span(degree, knots, n, nodes)
     values = _ders_basis(degree, knots, span, nodes, 1)
@@ -40,7 +48,13 @@ def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold:
     index = first[:, None] - degree + np.arange(degree + 1)
     if fold is not None:
         index = index % fold
-    return index, values.reshape(first.size, ng, 2, degree + 1)
+    out = (index, values.reshape(first.size, ng, 2, degree + 1))
+    for a in out:
+        a.setflags(write=False)
+    if len(_RECENT) >= 8:
+        del _RECENT[next(iter(_RECENT))]  # the oldest
+    _RECENT[key] = out
+    return out
 
 
 def _windows(a: np.ndarray, shape: tuple, strides: tuple) -> np.ndarray:
