@@ -36,6 +36,7 @@ from ..nurbs.validation import check_integer
 from .lofting_bases import lofting_bases
 from .model import Droplet, Physics
 from .nodal import QuadratureGrid
+from .span_products import dense_basis
 from .volume_polynomial import VOLUME_COMPONENTS, Restored, VolumeCubic, solve_cubic_nearest
 
 __all__ = ["EnergyModel", "Evaluation", "VolumeCubic", "solve_cubic_nearest", "volume_points_per_span"]
@@ -81,9 +82,9 @@ class _Boundary:
         nu, nv = droplet.shape
         p = droplet.degree
         self.pieces = []
-        if droplet.layout == "polar":
-            x, w = span_rule(lofter.knots_v, p, points_per_span)
-            B = basis_matrices(p, lofter.knots_v, x, 1, fold=nv)
+        if droplet.layout == "polar":  # the volume rule's v nodes: their bases are the lofting's already
+            _, w, index, values = lofting_bases(lofter).quadrature(1, points_per_span)
+            B = dense_basis(index, values, nv)
             self.pieces.append((np.ravel_multi_index((np.full(nv, nu - 1), np.arange(nv)), (nu, nv)), B, w))
         else:
             xu, wu = span_rule(lofter.knots_u, p, points_per_span)

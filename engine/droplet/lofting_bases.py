@@ -18,6 +18,8 @@ import numpy as np
 
 from ..loft import Lofter
 from ..nurbs.basis import basis_matrices
+from ..nurbs.quadrature import span_rule
+from .span_products import span_basis
 
 FINE_SAMPLES = 16  # samples per data interval along which a resample measures arc lengths
 APEX_AZIMUTHS = 16  # directions whose limit normals are averaged at a collapsed apex (as NurbsSurface)
@@ -40,6 +42,7 @@ class LoftingBases:
         self.periodic_v = lofter.periodic_v
         if lofter.periodic_u:
             raise ValueError("lofting_bases: a periodic u direction is not supported (droplet grids close in v)")
+        self._rules: dict = {}
 
     def _basis(self, axis: int, t: np.ndarray, order: int) -> np.ndarray:
         fold = self.shape[1] if axis == 1 and self.periodic_v else None
@@ -54,6 +57,18 @@ class LoftingBases:
     def data(self) -> tuple[np.ndarray, np.ndarray]:
         """(Bu, Bv): values and first derivatives at the data parameters, (2, m, nu) and (2, n, nv)."""
         return self._basis(0, self.sites[0], 1), self._basis(1, self.sites[1], 1)
+
+    def quadrature(self, axis: int, ng: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Gauss-Legendre nodes and weights with ng points per knot span of direction ``axis`` and
+        their span basis (:func:`span_products.span_basis`): (nodes, weights, index, values),
+        shared by the energy's rules and the metric that use the same ng."""
+        key = (axis, ng)
+        if key not in self._rules:
+            p, U = self.degrees[axis], self.knots[axis]
+            nodes, weights = span_rule(U, p, ng)
+            fold = self.shape[1] if axis == 1 and self.periodic_v else None
+            self._rules[key] = (nodes, weights) + span_basis(p, U, nodes, ng, fold)
+        return self._rules[key]
 
     @cached_property
     def collocation(self) -> tuple[np.ndarray, np.ndarray]:

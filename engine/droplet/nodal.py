@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..nurbs.quadrature import span_rule
+from .lofting_bases import lofting_bases
 from .span_products import SpanProducts
 
 BLOCK_NODES = 12288
@@ -38,8 +38,9 @@ class QuadratureGrid:
                  components: tuple[str, ...], outputs: tuple[int, ...] | None = None):
         nu, nv = shape
         self.shape, self.components = shape, tuple(components)
-        xu, wu = span_rule(lofter.knots_u, degree, points_per_span)
-        xv, wv = span_rule(lofter.knots_v, degree, points_per_span)
+        bases = lofting_bases(lofter)
+        xu, wu, *basis_u = bases.quadrature(0, points_per_span)
+        xv, wv, *basis_v = bases.quadrature(1, points_per_span)
         self.nodes_u, self.nodes_v = xu, xv
         self.W = wv[:, None] * wu[None, :]
         Qv, Qu = self.W.shape
@@ -49,14 +50,14 @@ class QuadratureGrid:
         self._coords = np.array([c for c, _ in kinds])
         self._u_order = np.array([kind == "Su" for _, kind in kinds], dtype=int)  # 1: d/du
         v_order = [int(kind == "Sv") for _, kind in kinds]
-        self._u = SpanProducts(degree, lofter.knots_u, xu, points_per_span, nu, False, (0, 1))  # values, d/du
+        self._u = SpanProducts(degree, lofter.knots_u, xu, points_per_span, nu, False, (0, 1), basis_u)  # values, d/du
         # pull-back: per u order, the one-hot map that sums the components of each coordinate (of
         # each output: components may feed different gradients, pulled back together)
         out = np.zeros(len(kinds), dtype=int) if outputs is None else np.asarray(outputs)
         self._outputs = int(out.max()) + 1
         self._combine = np.zeros((2, 3 * self._outputs, len(kinds)))  # [u order, (output, coordinate), k]
         self._combine[self._u_order, 3 * out + self._coords, np.arange(len(kinds))] = 1.0
-        self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order)
+        self._v = SpanProducts(degree, lofter.knots_v, xv, points_per_span, nv, lofter.periodic_v, v_order, basis_v)
 
     def values(self, P: np.ndarray) -> np.ndarray:
         """The nodal components (k, Qv, Qu) of control points P (nu, nv, 3)."""

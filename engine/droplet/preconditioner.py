@@ -19,26 +19,16 @@ from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as la
-from scipy.linalg.lapack import dpbtrs
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from scipy.linalg.lapack import dpbtrs
 
-from ..nurbs.quadrature import span_rule
 from .dofs import NormalDofs, unknown_numbers
-from .lofting_bases import tensor
+from .lofting_bases import lofting_bases, tensor
 from .model import Droplet
-from .span_products import span_basis
+from .span_products import dense_basis
 
 _BAND_ENTRIES = 2 ** 24  # larger bands (grids above ~150 x 150) are factorised as sparse matrices
-
-
-def _dense(index: np.ndarray, values: np.ndarray, width: int) -> np.ndarray:
-    """The basis matrices (2, S ng, width) of values and first derivatives at all nodes, from the
-    per-span bases of :func:`span_basis` (functions folded onto one column add up)."""
-    spans, ng, orders, k = values.shape
-    node = np.arange(spans * ng).reshape(spans, ng)
-    flat = (np.arange(orders)[:, None] * (spans * ng) + node[:, :, None, None]) * width + index[:, None, None, :]
-    return np.bincount(flat.ravel(), values.ravel(), orders * spans * ng * width).reshape(orders, spans * ng, width)
 
 
 @dataclass(frozen=True)
@@ -140,12 +130,10 @@ class MetricAssembler:
         nu, nv = droplet.shape
         ng = max(2, p) if points_per_span is None else int(points_per_span)
         self.ng, self.k = ng, p + 1
-        fold = nv if lofter.periodic_v else None
-        self.xu, self.wu = span_rule(lofter.knots_u, p, ng)
-        self.xv, self.wv = span_rule(lofter.knots_v, p, ng)
-        iu, Nu = span_basis(p, lofter.knots_u, self.xu, ng, None)
-        iv, Nv = span_basis(p, lofter.knots_v, self.xv, ng, fold)
-        self.Bu, self.Bv = _dense(iu, Nu, nu), _dense(iv, Nv, nv)  # the geometry at the nodes
+        bases = lofting_bases(lofter)
+        self.xu, self.wu, iu, Nu = bases.quadrature(0, ng)
+        self.xv, self.wv, iv, Nv = bases.quadrature(1, ng)
+        self.Bu, self.Bv = dense_basis(iu, Nu, nu), dense_basis(iv, Nv, nv)  # the geometry at the nodes
         self.Su, self.Sv = iu.shape[0], iv.shape[0]
         self._stage_factors(Nu, Nv)
         k, width = self.k, 2 * p + 1

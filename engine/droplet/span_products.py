@@ -29,18 +29,10 @@ from ..nurbs.basis import _ders_basis, _find_span
 DENSE_ROWS = 16  # up to this many control rows a plain dense product is faster (10 x 10: 2x)
 
 
-_RECENT: dict = {}  # the last few span bases (an energy model's area rule and its metric share one)
-
-
 def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold: int | None):
     """Per knot span: the control indices its basis touches (S, p + 1) and the values and first
     derivatives of those basis functions at its ng nodes (S, ng, 2, p + 1) (The NURBS Book A2.1
-    for the spans, A2.3 for the derivatives). Read-only arrays: the latest few are kept by value
-    of their inputs and shared."""
-    key = (degree, ng, fold, knots.tobytes(), nodes.tobytes())
-    hit = _RECENT.get(key)
-    if hit is not None:
-        return hit
+    for the spans, A2.3 for the derivatives); read-only arrays (``LoftingBases.quadrature`` shares them)."""
     n = knots.size - degree - 1
     span = _find_span(degree, knots, n, nodes)
     values = _ders_basis(degree, knots, span, nodes, 1)
@@ -51,10 +43,16 @@ def span_basis(degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, fold:
     out = (index, values.reshape(first.size, ng, 2, degree + 1))
     for a in out:
         a.setflags(write=False)
-    if len(_RECENT) >= 8:
-        del _RECENT[next(iter(_RECENT))]  # the oldest
-    _RECENT[key] = out
     return out
+
+
+def dense_basis(index: np.ndarray, values: np.ndarray, width: int) -> np.ndarray:
+    """The basis matrices (2, S ng, width) of values and first derivatives at all nodes, from the
+    per-span bases of :func:`span_basis` (functions folded onto one column add up)."""
+    spans, ng, orders, k = values.shape
+    node = np.arange(spans * ng).reshape(spans, ng)
+    flat = (np.arange(orders)[:, None] * (spans * ng) + node[:, :, None, None]) * width + index[:, None, None, :]
+    return np.bincount(flat.ravel(), values.ravel(), orders * spans * ng * width).reshape(orders, spans * ng, width)
 
 
 def _windows(a: np.ndarray, shape: tuple, strides: tuple) -> np.ndarray:
@@ -68,12 +66,13 @@ class SpanProducts:
 
     ``orders`` (k,): 0 for the values, 1 for the first derivatives, per component. ``count``: the
     number of distinct control rows n (a periodic basis is folded onto them when ``periodic``).
+    ``basis``: :func:`span_basis` of these nodes when known.
     """
 
     def __init__(self, degree: int, knots: np.ndarray, nodes: np.ndarray, ng: int, count: int,
-                 periodic: bool, orders: "list[int] | np.ndarray"):
+                 periodic: bool, orders: "list[int] | np.ndarray", basis: tuple | None = None):
         p, self.ng, self.count, self.periodic = degree, ng, count, periodic
-        index, values = span_basis(degree, knots, nodes, ng, count if periodic else None)
+        index, values = basis if basis is not None else span_basis(degree, knots, nodes, ng, count if periodic else None)
         S = index.shape[0]
         self.spans, self.width = S, p + 1
         self.pad = p if periodic else 0
