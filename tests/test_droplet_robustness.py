@@ -158,3 +158,16 @@ def test_a_drop_pulled_off_the_substrate_stops_with_a_message_and_finite_numbers
     flat = [v for v in d.values() if isinstance(v, float)]
     flat += [x for v in d.values() if isinstance(v, dict) for x in v.values()]
     assert all(math.isfinite(x) for x in flat), d
+
+
+def test_a_flat_bumpy_start_rising_to_160_degrees_converges():
+    """A 30-degree cap with bumps relaxing to Young angle 160 resamples some 70 times on the way.
+    Resampling leaves a direction alone only when its points are within 1 % of a spacing of their
+    targets: at 3 % (the converged grid's tolerance) the ring drift it left piled up, a
+    redistribution was rejected, and the drop stalled at 116 degrees until max_steps."""
+    drop = spherical_cap(32, 4, volume=1.0, contact_angle=30.0, contact_line="free", young_angle=160.0)
+    solver = make_solver(random_bumps(drop, 0.05, 2)).run()
+    assert solver.converged, solver.message
+    angles = solver.diagnostics.contact_angle_deg
+    assert abs(angles["min"] - 160.0) < 0.5 and abs(angles["max"] - 160.0) < 0.5
+    assert solver.resamples > 20

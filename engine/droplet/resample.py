@@ -230,8 +230,8 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     return pts
 
 
-ON_TARGET = 0.03  # points this close to their targets (in spacings) count as on target: a direction
-                  # whose points all are is left as it is, and a converged grid must be
+ON_TARGET = 0.01  # a direction whose points are all this close to their targets (in spacings) is left as it
+                  # is (at 0.03, a converged grid's tolerance, the skipped drift piles up over many resamples)
 PARAMETER_TOLERANCE = 0.1  # keep the lofting while the new chord parameters move less than this
                            # fraction of the smallest parameter step
 

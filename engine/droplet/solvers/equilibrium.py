@@ -26,7 +26,7 @@ from ..energy import EnergyModel, Evaluation
 from ..lofting_bases import lofting_bases
 from ..model import Droplet
 from ..preconditioner import Metric, MetricAssembler
-from ..resample import ON_TARGET, grid_quality, resample
+from ..resample import grid_quality, resample
 from .base import Stepper
 from .lbfgs import MetricLBFGS
 
@@ -35,7 +35,7 @@ _MAX_HALVINGS = 30
 _STEP_FRACTION = 0.6     # a step moves no control point by more than this fraction of the spacing
 _REBASE_FRACTION = 1.0   # re-base once some point moved this fraction of the spacing since the last
 _RESAMPLE_QUALITY = 0.25  # resample once a point is this fraction of a spacing off its target
-_FINAL_QUALITY = ON_TARGET  # at convergence points must be this close to their targets, else resample
+_FINAL_QUALITY = 0.03    # at convergence points must be this close to their targets, else resample
 _FINAL_RESAMPLES = 4
 _ROUNDING = 4e-15         # relative energy change the line search can still resolve (~20 eps)
 _BELOW_FRACTION = 0.01   # the surface may dip this fraction of the spacing below z = 0 (spline wiggle)
