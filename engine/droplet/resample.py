@@ -119,9 +119,15 @@ def _twist(droplet: Droplet) -> float:
     return float(np.abs(turn).max() * n / (2 * np.pi))
 
 
-def grid_quality(droplet: Droplet) -> float:
-    """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off)."""
-    return max(_drift_along_u(droplet), _drift_along_v(droplet))
+def grid_quality(droplet: Droplet, above: float | None = None) -> float:
+    """How far the data points sit from their target spacing (0 = on target; 1 = a whole spacing off).
+
+    ``above``: a threshold the caller compares with; once the meridians' drift exceeds it, that
+    drift is returned without measuring the rings."""
+    drift = _drift_along_u(droplet)
+    if above is not None and drift > above:
+        return drift
+    return max(drift, _drift_along_v(droplet))
 
 
 def _drift_along_u(droplet: Droplet) -> float:

@@ -203,7 +203,7 @@ class EquilibriumSolver(Stepper):
                                     f"{_COLLAPSED_LINE:g} of the drop's height): the drop detaches from the substrate"
                                     + (", pulled away by G < 0" if physics.gravity < 0 else "")
                                     + "; it has no equilibrium on it")
-            elif self._drift() > self._resample_quality:
+            elif self._drift(self._resample_quality) > self._resample_quality:
                 self._try_resample()
             elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
                 self._rebase(metric=False)
@@ -365,17 +365,17 @@ class EquilibriumSolver(Stepper):
         radius = float(np.sqrt(((line - line.sum(axis=0) / len(line)) ** 2).sum(axis=1).max()))
         return radius < _COLLAPSED_LINE * float(pts[0, 0, 2])
 
-    def _drift(self) -> float:
-        """``grid_quality`` of the state, measured again only once some control point has moved
-        _QUALITY_MOTION of a spacing since the last measurement: the data points are convex
-        combinations of the control points, so none moved farther, and the slow steps near
-        convergence skip it (0.2 ms on 64 x 64)."""
+    def _drift(self, above: float) -> float:
+        """``grid_quality`` of the state (or a drift beyond ``above``), measured again only once some
+        control point has moved _QUALITY_MOTION of a spacing since the last measurement: the data
+        points are convex combinations of the control points, so none moved farther, and the slow
+        steps near convergence skip it (0.2 ms on 64 x 64)."""
         last = getattr(self, "_quality", None)
         if last is not None and last[1].shape == self.P.shape:
             if np.abs(self.P - last[1]).max() < _QUALITY_MOTION * self.spacing:
                 return last[0]
-        quality = grid_quality(self.state)
-        self._quality = (quality, self.P)
+        quality = grid_quality(self.state, above)
+        self._quality = (quality, self.P) if quality <= above else None  # beyond it: a lower bound only
         return quality
 
     def _young_mismatch(self) -> float:
