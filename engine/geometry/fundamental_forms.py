@@ -8,6 +8,8 @@ Laplace pressure 2H). Principal curvatures k1 >= k2, k = H +- sqrt(H^2 - K).
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -172,6 +174,12 @@ def mean_gaussian_from_forms(su, sv, suu, suv, svv, normal, out=None,
 
 def tangent_frame(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Two unit vectors spanning the plane perpendicular to each unit normal."""
+    if np.ndim(normal) == 1:  # one normal (a polar apex, every solver re-base): plain floats
+        x, y, z = (float(c) for c in normal)
+        e1 = (0.0, z, -y) if abs(x) < 0.9 else (-z, 0.0, x)  # n x (1, 0, 0) or n x (0, 1, 0)
+        norm = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
+        e1 = np.array(e1) / norm if norm > 0 else np.zeros(3)
+        return e1, np.array([y * e1[2] - z * e1[1], z * e1[0] - x * e1[2], x * e1[1] - y * e1[0]])
     helper = np.where(np.abs(normal[..., :1]) < 0.9, np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
     e1 = unit(cross_last(normal, helper))
     return e1, cross_last(normal, e1)
