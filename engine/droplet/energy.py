@@ -18,9 +18,10 @@ per knot span on the NURBS itself (no mesh), with two rules:
 
 Control points are the distinct ones, shape (nu, nv, 3) (a periodic direction is folded), so the
 gradients are exact derivatives of exactly the numbers reported. One exception, on request
-(``exact_volume_gradient = False``): the volume gradient from the area rule's nodes, whose error
-falls like h^2p; a solver takes it only where that error is below what its tolerance can see, and
-checks its result with the exact one (``solvers.equilibrium``). Nodal values and their pull-back
+(``exact_volume_gradient = False``): the volume gradient from the area rule's nodes, which is
+not exact (3e-9 of the gradient on a smooth 64 x 64 cap); a solver takes it only while that error
+is below what its step can see, and decides convergence with the exact one
+(``solvers.equilibrium``). Nodal values and their pull-back
 live in ``nodal``; the kernels here walk them in cache-sized row blocks.
 """
 from __future__ import annotations
@@ -227,12 +228,12 @@ class EnergyModel:
             _volume_block(X, grid.W[blk], Av[:, blk], sums)
         return grid.pull_back(Av)
 
-    def area_volume_gradient(self, P: np.ndarray, Xa: np.ndarray | None = None) -> np.ndarray:
-        """dV/dP by the area rule, from its nodal values Xa of P when known: the integral of
-        N_a (Su x Sv) du dv (the first variation of the volume; the same as the exact rule's
-        gradient when both are exact), which is not exact with p points per span but costs three
-        value components at nodes the step evaluates anyway (a millisecond less on 64 x 64)."""
-        X = self.area_grid.values(P) if Xa is None else Xa
+    def area_volume_gradient(self, P: np.ndarray) -> np.ndarray:
+        """dV/dP by the area rule: the integral of N_a (Su x Sv) du dv (the first variation of the
+        volume; the same as the exact rule's gradient when both are exact), not exact with p points
+        per span. A step gets it with its area adjoints (``exact_volume_gradient = False``): three
+        value components at nodes it evaluates anyway, 0.9 ms less on 64 x 64."""
+        X = self.area_grid.values(P)
         A = np.empty((len(AREA_COMPONENTS) + len(NORMAL_COMPONENTS),) + X.shape[1:])
         sums = np.zeros(4)
         _blockwise(_area_block, self.area_grid, X, A, sums, 0.0)

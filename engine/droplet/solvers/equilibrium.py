@@ -59,10 +59,11 @@ class EquilibriumSolver(Stepper):
     ``points_per_span``: Gauss-Legendre points per knot span of the area and gravity terms (default:
     the degree); the volume always gets its exact rule. On grids of ``_AREA_GRADIENT_POINTS`` control
     points and more, the volume's gradient (not the volume, which the constraint holds exactly)
-    comes from the area rule while the residual is large: its error there (1e-9 to 1e-5 of the
-    gradient, largest where a rough start bends) is far below what the step can use, and it saves
-    the volume rule's adjoint pass (a millisecond of a 64 x 64 step). Near the tolerance, or should
-    the residual stop falling, the exact gradient takes over; convergence is always decided with it.
+    comes from the area rule while the residual is well above the floor its error sets (3e-9 of
+    the gradient on a smooth 64 x 64 cap, up to 1e-3 next to a rough start's contact line; measured
+    once per grid when the residual first falls below ``_AREA_GRADIENT_CHECK``): it saves the volume
+    rule's adjoint pass, 0.9 ms of a 64 x 64 step. Below that floor, or should the residual stop
+    falling, the exact gradient takes over; convergence is always decided with it.
     """
 
     method = "default"
@@ -125,7 +126,6 @@ class EquilibriumSolver(Stepper):
                 self._assembler = MetricAssembler(self.state, self.dofs)
             self.metric = Metric(self._assembler.assemble(self.state, self.dofs))
             self._metric_age = 0
-        self.P_ref = self.P.copy()
         self.w = np.zeros(self.dofs.size)
         self._pair = None  # the memory restarts: a deferred step's pair is not needed
         self.lbfgs = MetricLBFGS(self.memory)
@@ -135,7 +135,7 @@ class EquilibriumSolver(Stepper):
             self.model.add_gradient(current)  # a deferred step's gradient (nothing if it has one)
         if current is not None and self._evaluated is self.P and current.exact_volume_gradient:
             grad_volume = current.grad_volume  # same points: the evaluation still holds
-        else:  # new points (adopted): the volume restoration that follows evaluates them anyway
+        else:  # new points (adopted), or the area rule's gradient: the exact one for the restoring motion
             grad_volume = self.model.volume_gradient(self.P)
         a = self.dofs.pull_back(grad_volume)
         self.h = self.metric.solve(a)  # volume-restoring motion: the metric gradient of V
