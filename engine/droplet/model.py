@@ -163,7 +163,6 @@ class Droplet:
         a small grid."""
         if self.layout == "polar":
             points[0] = points[0, 0]  # one apex (the rows of a collapsed control row agree to rounding)
-        if self.layout == "polar":
             points[-1, :, 2] = 0.0
         else:
             points[_contact_mask(self.layout, *self.shape), 2] = 0.0

@@ -5,9 +5,9 @@ stretch some rows and squeeze others, and then the spline between them - its nor
 and contact angle - degrades, worst at the contact line. Resampling places the points again at
 their target arc-length fractions along the iso-curves of the current surface (meridians, then
 rows around the azimuth; a direction already on target is skipped: a drop that spreads or
-recedes evenly drifts along its meridians only), and computes new parameters and knots for them. A pinned contact line
-keeps its points exactly; the shape changes only by the interpolation error (the caller restores
-the volume).
+recedes evenly drifts along its meridians only), and computes new parameters and knots for them.
+A pinned contact line keeps its points exactly; the shape changes only by the interpolation error
+(the caller restores the volume).
 
 Targets: the polar grid's clustered meridian fractions (``grids.polar_angles``) and equal azimuth
 steps; the square grid's equal steps in both directions.
