@@ -22,6 +22,12 @@ def test_ex23_span_and_basis():
     np.testing.assert_allclose(ders[2], [1, -2, 1], rtol=0, atol=1e-15)
 
 
+def test_ex23_first_derivatives_alone():
+    """Order 1 (its own shortcut in A2.3) gives Ex2.3's printed N' too."""
+    ders = basis_functions(2, EX23_KNOTS, 2.5, order=1)
+    np.testing.assert_allclose(ders, [[1 / 8, 3 / 4, 1 / 8], [-1 / 2, 0, 1 / 2]], rtol=0, atol=1e-15)
+
+
 def test_ex23_derivatives_above_degree_vanish():
     ders = basis_functions(2, EX23_KNOTS, 2.5, order=4)
     assert ders.shape == (5, 3)
@@ -51,13 +57,16 @@ def _random_knots(rng, degree, n_ctrl, repeat=True):
 
 
 @pytest.mark.parametrize("degree", [1, 2, 3, 5])
-def test_basis_functions_match_scipy(degree):
-    """Non-zero basis functions and derivatives equal scipy's BSpline basis (an independent recursion)."""
+@pytest.mark.parametrize("first_only", [False, True])
+def test_basis_functions_match_scipy(degree, first_only):
+    """Non-zero basis functions and derivatives equal scipy's BSpline basis (an independent recursion);
+    ``first_only``: order 1, which takes the first derivative straight from the basis triangle
+    instead of A2.3's general recursion."""
     rng = np.random.default_rng(degree)
     n = degree + 7
     U = _random_knots(rng, degree, n)
     u = np.concatenate([rng.random(200), U[degree:n + 1]])  # random points and every knot, both ends
-    order = degree + 1
+    order = 1 if first_only else degree + 1
     ours = basis_functions(degree, U, u, order=order)
     assert ours.shape == (u.size, order + 1, degree + 1)
     spans = find_span(degree, U, u)

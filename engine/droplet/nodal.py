@@ -2,10 +2,10 @@
 
 The energy needs a few numbers per quadrature node: the height z (or another coordinate) and
 components of the tangents Su, Sv. Each is linear in the control points P: B_v P_c B_u^T with
-the values or derivatives of the basis at the nodes. ``QuadratureGrid.values(P)`` computes the chosen components with one
-product per direction, each a batched product span by span (``span_products``); ``pull_back``
-maps derivatives by those nodal numbers (adjoints) back to a derivative by P with the transposed
-products.
+the values or derivatives of the basis at the nodes. ``QuadratureGrid.values(P)`` computes the
+chosen components with one product per direction, each a batched product span by span
+(``span_products``); ``pull_back`` maps derivatives by those nodal numbers (adjoints) back to a
+derivative by P with the transposed products, for one gradient or several (``outputs``).
 
 Layout: component-major, ``values[k, j, i]`` at node (u_i, v_j) for component k. Every component
 is a contiguous (Qv, Qu) plane, and kernels walk the planes in row blocks of about ``BLOCK_NODES``

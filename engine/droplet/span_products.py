@@ -16,8 +16,8 @@ products from the right, X B^T and Y B, for the u stage, whose samples are rows.
 direction (folded onto its n distinct control rows) wraps: the forward input gets p rows appended
 (``pad``), the backward's first p rows add the end of A. Rows near the ends take two small dense
 products. A repeated knot, fewer than 2p spans or at most ``DENSE_ROWS`` control rows fall back
-to plain dense products. Arrays are
-component-major: (k, rows, M), one basis order (value or derivative) per component k.
+to plain dense products. Arrays are component-major: (k, rows, M), one basis order (value or
+derivative) per component k.
 """
 from __future__ import annotations
 
