@@ -1,4 +1,4 @@
-"""``python -m engine relax``: the command-line contract (issue 3, section 3)."""
+"""``python -m engine relax``: the command-line contract (arguments, summary, JSON, history)."""
 import csv
 import json
 import math
@@ -75,9 +75,10 @@ def test_gravity_and_dome_from_the_command_line():
 
 def test_seed_method_runs_from_the_command_line():
     proc = relax("--contact-line", "pinned", "--base-radius", "1", "--volume", "1", "--grid", "12",
-                 "--method", "seed", "--max-steps", "300", "--json")
+                 "--method", "seed", "--max-steps", "300", "--json", check=False)
     result = json.loads(proc.stdout.strip().splitlines()[-1])
     assert result["method"] == "seed" and result["steps"] <= 300
+    assert proc.returncode == (0 if result["converged"] else 3)  # 300 steps are too few for it: 3
     assert all(math.isfinite(v) for v in (result["energy"], result["volume"]))
     assert abs(result["volume_rel_error"]) < 1e-9
 

@@ -11,6 +11,8 @@ import sys
 from . import loft_table, relax
 
 COMMANDS = (relax, loft_table)
+# The name the engine runs under: "engine" in the repository, "nurbs_droplet" when installed by pip.
+PROG = f"python -m {__name__.rpartition('.')[0]}"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -21,7 +23,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="python -m engine", description=__doc__.splitlines()[0])
+    parser = _Parser(prog=PROG, description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for command in COMMANDS:
         command.add_parser(sub)
@@ -33,5 +35,5 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except ValueError as exc:  # bad input that only the engine can judge: one line, non-zero exit
-        print(f"python -m engine {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{PROG} {args.command}: error: {exc}", file=sys.stderr)
         return 2

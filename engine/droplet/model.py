@@ -24,6 +24,7 @@ from ..grids import DEFAULT_CLUSTERING
 from ..loft import Lofter
 from ..nurbs.surface import NurbsSurface
 from ..nurbs.validation import check_choice, check_degree, finite_array
+from .angle_units import warn_if_radians
 
 LAYOUTS = ("polar", "square")
 CONTACT_LINES = ("pinned", "free")
@@ -47,6 +48,7 @@ class Physics:
         lo, hi = YOUNG_ANGLE_RANGE
         if not np.isfinite(self.young_angle) or not lo <= self.young_angle <= hi:
             raise ValueError(f"young_angle must lie in [{lo}, {hi}] degrees, got {self.young_angle}")
+        warn_if_radians(self.young_angle, "young_angle", stacklevel=4)
         glo, ghi = GRAVITY_RANGE
         if not np.isfinite(self.gravity) or not glo <= self.gravity <= ghi:
             raise ValueError(f"gravity must lie in [{glo}, {ghi}] (G = rho g / gamma, 1/length^2), got {self.gravity}")

@@ -84,6 +84,15 @@ class NurbsSurface:
 
     def __init__(self, control_points, knots_u, knots_v, degree_u: int, degree_v: int, weights=None,
                  *, periodic_u: bool = False, periodic_v: bool = False):
+        """Check and store the surface (see the class docstring for the arguments).
+
+        Every argument is validated up front (ValueError naming it and the allowed range): the
+        control net needs at least degree + 1 points per direction, the knot vectors the rules of
+        The NURBS Book Sec. 2.2 (``check_knots``), the weights must be positive. The arrays are
+        converted to float64; the surface is treated as immutable afterwards (evaluation nets and
+        edge normals are cached). Edges the net collapses to a point (a droplet's apex) are found
+        here, so normals and curvature there are their limits.
+        """
         self.degree_u = check_degree(degree_u, "degree_u")
         self.degree_v = check_degree(degree_v, "degree_v")
         self.control_points = finite_array(control_points, "control_points", ndim=3, last=3)
