@@ -1,1 +1,1 @@
-"""Benchmarks of droplet (issues 2-5); each module runs alone as ``python -m bench.<module>``."""
+"""Benchmarks of droplet; each module runs alone as ``python -m bench.<module>``."""

@@ -1,4 +1,4 @@
-"""``python -m bench [MODULE] [ARGS]``: run a benchmark module (default: nurbs_peers, issue 2).
+"""``python -m bench [MODULE] [ARGS]``: run a benchmark module (default: nurbs_peers).
 
 ``python -m bench`` runs the NURBS core against splipy and geomdl (bench/nurbs_peers.py);
 ``python -m bench evolver ...`` (or any other module of this package with a ``main(argv)``) runs

@@ -1,4 +1,4 @@
-"""Blender add-on speed (issue 4): one modal tick on a 64 x 64 grid, and creating a 128 x 128 droplet.
+"""Blender add-on speed: one modal tick on a 64 x 64 grid, and creating a 128 x 128 droplet.
 
 ``python -m bench blender_tick [--grid 64] [--ticks 40] [--create-grid 128]`` under the bpy module.
 It installs the built extension zip (dist/, `make extension`) into a throw-away profile in a

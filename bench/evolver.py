@@ -1,4 +1,4 @@
-"""Surface Evolver against the engine on Evolver's own mound.fe (issue 3, section 5).
+"""Surface Evolver against the engine on Evolver's own mound.fe.
 
 The case: a drop of volume 1 on the plane z = 0, contact angle 90 degrees, no gravity, as shipped
 in evolver-doc's mound.fe. Its equilibrium is the hemisphere R = (3 / (2 pi))^(1/3): apex height R
@@ -163,7 +163,7 @@ def check_energy_definition(datafile: str) -> dict:
     At 90 degrees it equals the free facets' area (the wall term is zero), and Richardson
     extrapolation of the last levels of ``lean`` (error ~ h^2, 4x per level) meets 2 pi R^2. At
     60 degrees total_energy = A_lv - cos(60) A_sl, the engine's E: the free cap of volume 1 has
-    E = 2.604699 (issue 3), which level 5 approaches.
+    E = 2.604699 (closed form), which level 5 approaches.
     """
     at90 = run_evolver(datafile, evolver_script("lean", 5))["stages"][-1]
     at60 = run_evolver(datafile, evolver_script("lean", 5, prelude=("angle := 60",)))["stages"][-1]

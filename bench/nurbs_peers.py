@@ -1,4 +1,4 @@
-"""NURBS core against its peers (issue 2, section 5): the engine, splipy and geomdl in one process.
+"""NURBS core against its peers: the engine, splipy and geomdl in one process.
 
 Same inputs for all three:
 (a) loft the report's 100 x 100 quartic dome (engine.grids.quartic_dome_grid) at degree 3 with

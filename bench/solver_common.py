@@ -1,4 +1,4 @@
-"""Shared helpers of the solver benchmarks (issue 3, section 5): machine facts and Markdown tables.
+"""Shared helpers of the solver benchmarks: machine facts and Markdown tables.
 
 Kept apart from the NURBS-core benchmarks so that each side can change its own modules.
 

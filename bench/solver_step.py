@@ -1,4 +1,4 @@
-"""Cost of one step of the default solver, and of whole relaxations (issue 3, section 5).
+"""Cost of one step of the default solver, and of whole relaxations.
 
 1. Per step (re-loft, geometry, update) on 64 x 64 and 32 x 32 grids: every step of relaxations
    in progress from perturbed caps (pinned and free lines, several seeds), the converging last
@@ -6,8 +6,8 @@
    direction, volume restoration and energy of the trial, the gradient of the accepted point, the
    data points re-lofted from the control points) and special
    steps that also re-base the directions or resample the grid. Goal: <= 5 ms at 64 x 64.
-2. Whole relaxations on 32 x 32 from the tests' perturbed starts for the four reference cases of
-   issue 3 section 4, solver construction included, with the apex height against its reference.
+2. Whole relaxations on 32 x 32 from the tests' perturbed starts for the four reference cases
+   (closed-form caps and the Young-Laplace ODE), solver construction included, with the apex height against its reference.
 3. ``--profile``: cProfile of the first grid's steps, ms per step by function, plain and special
    steps apart; ``--lines`` adds
    line_profiler on the hottest engine functions when it is installed.
@@ -37,7 +37,7 @@ def _cap_height(a: float, volume: float) -> float:
     return float(max(r.real for r in roots if abs(r.imag) < 1e-12))
 
 
-# name, spherical_cap keyword arguments, reference apex height (closed form or issue 3's digits)
+# name, spherical_cap keyword arguments, reference apex height (closed form, or six digits of the Young-Laplace ODE)
 CASES = [
     ("pinned a=1 V=2pi/3", dict(base_radius=1.0, volume=2 * math.pi / 3), 1.0),
     ("pinned a=1 V=1", dict(base_radius=1.0, volume=1.0), _cap_height(1.0, 1.0)),
@@ -58,7 +58,7 @@ def step_times(grid: int, seeds: int, amplitude: float, profile: bool = False) -
     """Times of all steps but the converging one, pooled over cases and seeds.
 
     A step is "plain" when it neither re-based nor resampled: that is the re-loft, geometry and
-    update of the issue; the others also rebuild directions, metric or grid. With ``profile`` each
+    update; the others also rebuild directions, metric or grid. With ``profile`` each
     step runs under its own cProfile and the stats are summed separately for the two kinds.
     """
     from engine.droplet import make_solver

@@ -150,3 +150,16 @@ def test_memory_estimate_for_big_grids():
     with relax_cli.Progress(_solver(8), small):
         pass
     assert small.getvalue() == ""
+
+
+def test_plotting_example_draws_a_relaxed_profile(tmp_path):
+    prof, png = tmp_path / "p.csv", tmp_path / "p.png"
+    run("--contact-line", "free", "--volume", "1", "--young-angle", "60", "--grid", "12", "--profile", str(prof),
+        "--json")
+    proc = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "plot_profile.py"), str(prof), "--out",
+                           str(png)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10000
+    bad = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "plot_profile.py"), str(tmp_path / "none.csv")],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and bad.stderr.startswith("plot_profile.py: error:")

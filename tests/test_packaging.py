@@ -8,6 +8,7 @@ imported, and its command line run, from an empty folder, where the repository's
 importable.
 """
 import ast
+import re
 import json
 import os
 import shutil
@@ -107,3 +108,26 @@ def test_engine_uses_relative_imports_only():
     offenders = [f"{p.relative_to(ROOT)}:{line}" for p in (ROOT / "engine").rglob("*.py")
                  for line in _absolute_engine_imports(p.read_text())]
     assert not offenders, offenders
+
+
+def test_licence_citation_and_versions_agree(tmp_path):
+    """One version everywhere; the GPL-3.0 text in LICENSE, shipped in every add-on zip (staged)."""
+    import yaml
+
+    from addon_build.stage import stage
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    manifest = tomllib.loads((ROOT / "blender_manifest.toml").read_text())
+    citation = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    engine_version = re.search(r'__version__ = "([^"]+)"', (ROOT / "engine" / "__init__.py").read_text())[1]
+    assert project["version"] == manifest["version"] == citation["version"] == engine_version
+    licence = (ROOT / "LICENSE").read_text()
+    assert "GNU GENERAL PUBLIC LICENSE" in licence and "Version 3, 29 June 2007" in licence
+    assert "END OF TERMS AND CONDITIONS" in licence and len(licence) > 30000  # the whole text
+    assert project["license"] == citation["license"] == "GPL-3.0-or-later"
+    assert manifest["license"] == ["SPDX:GPL-3.0-or-later"]
+    titles = [r["title"] for r in citation["references"]]
+    assert "NURBS Surface Reconstruction of Point Cloud for Three-Dimensional Dynamic Droplet Modeling" in titles
+    assert any(r.get("journal") == "Langmuir" and r["year"] == 2017 for r in citation["references"])
+    staged = stage(tmp_path / "legacy", wheels=None)
+    assert (staged / "LICENSE").read_text() == licence
