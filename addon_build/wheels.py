@@ -29,8 +29,10 @@ def pip_arguments(name: str) -> list[str]:
     if len(parts) != 5:
         raise ValueError(f"wheels: {name!r} is not a wheel file name (dist-version-py-abi-platform)")
     dist, version, py_tag, abi, platform = parts
+    if (py_tag, abi, platform) == ("py3", "none", "any"):  # pure Python: one wheel for every platform
+        return ["download", f"{dist}=={version}", "--no-deps", "--only-binary=:all:"]
     if not py_tag.startswith("cp"):
-        raise ValueError(f"wheels: only CPython wheels are supported, got {name!r}")
+        raise ValueError(f"wheels: only CPython and pure-Python (py3-none-any) wheels are supported, got {name!r}")
     python_version = f"{py_tag[2]}.{py_tag[3:]}"
     args = ["download", f"{dist}=={version}", "--no-deps", "--only-binary=:all:",
             "--python-version", python_version, "--implementation", "cp", "--abi", abi]

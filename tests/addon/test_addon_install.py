@@ -36,15 +36,18 @@ def test_manifest_follows_blenders_rules():
 
 
 @pytest.mark.parametrize("platform", sorted(PLATFORM_TAGS))
-def test_each_platform_zip_has_engine_addon_and_its_own_two_wheels(platform, bpy):
+def test_each_platform_zip_has_engine_addon_and_its_own_wheels(platform, bpy):
     path = ROOT / "dist" / f"droplet-{VERSION}-{platform}.zip"
     assert path.exists(), f"{path} missing: run make extension"
     names = zipfile.ZipFile(path).namelist()
     assert "__init__.py" in names and "blender_manifest.toml" in names
     assert "droplet_addon/__init__.py" in names and "engine/droplet/__init__.py" in names
     wheels = [n for n in names if n.endswith(".whl")]
-    assert len(wheels) == 2 and all(PLATFORM_TAGS[platform] in w for w in wheels)
-    assert {w.split("-")[2] for w in wheels} == {"cp311", "cp313"}
+    scipy = [w for w in wheels if "scipy" in w]  # its own two, and the pure-Python threadpoolctl
+    assert len(scipy) == 2 and all(PLATFORM_TAGS[platform] in w for w in scipy)
+    assert {w.split("-")[2] for w in scipy} == {"cp311", "cp313"}
+    assert sorted(set(wheels) - set(scipy)) == ["wheels/threadpoolctl-3.6.0-py3-none-any.whl"]
+    assert "LICENSE" in names
     assert not any("__pycache__" in n or n.startswith("tests/") for n in names)
     scripts = bpy.utils.system_resource("SCRIPTS")
     tool = f"{scripts}/addons_core/bl_pkg/cli/blender_ext.py"
@@ -85,12 +88,14 @@ def test_a_fresh_process_uses_the_bundled_scipy(profile):
         "bpy.ops.wm.read_homefile(use_empty=True)\n"
         "assert bpy.ops.droplet.create() == {'FINISHED'}\n"
         "print('SCIPY', scipy.__version__, scipy.__file__)\n"
+        "import threadpoolctl; print('TPC', threadpoolctl.__file__)\n"
         "print('ENGINE', sys.modules['bl_ext.user_default.droplet.engine'].__file__)\n"
     ) % (str(ROOT), str(profile))
-    lines = _fresh_process(code, ("SCIPY", "ENGINE"))
+    lines = _fresh_process(code, ("SCIPY", "ENGINE", "TPC"))
     version, where = lines["SCIPY"].split(" ", 1)
     assert version == "1.15.3"
     assert where.startswith(str(profile / "extensions" / ".local")), where
+    assert lines["TPC"].startswith(str(profile / "extensions" / ".local")), lines["TPC"]  # bundled too
     assert lines["ENGINE"].startswith(str(profile / "extensions" / "user_default" / "droplet" / "engine"))
 
 
