@@ -57,3 +57,35 @@ def test_stepper_attributes_and_nurbs_constructor_are_documented():
     for name in ("state", "history", "done", "message", "converged", "warnings", "steps", "initial"):
         assert f"``{name}``" in doc, name
     assert inspect.getdoc(Stepper.diagnostics) and "immutable" in (inspect.getdoc(NurbsSurface.__init__) or "")
+
+
+def _blas_threads() -> list[int]:
+    from threadpoolctl import threadpool_info
+    return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+
+
+def test_solver_construction_steps_and_diagnostics_run_with_one_blas_thread(monkeypatch):
+    from threadpoolctl import threadpool_limits
+
+    from engine.droplet.solvers.equilibrium import EquilibriumSolver
+    seen = {}
+    for name in ("__init__", "_advance"):
+        original = getattr(EquilibriumSolver, name)
+
+        def spy(self, *args, _original=original, _name=name, **kwargs):
+            seen.setdefault(_name, _blas_threads())
+            return _original(self, *args, **kwargs)
+        monkeypatch.setattr(EquilibriumSolver, name, spy)
+    with threadpool_limits(2, user_api="blas"):  # what a user's default would be on two cores
+        solver = make_solver(spherical_cap(8, contact_line="pinned", base_radius=1.0, volume=1.0))
+        solver.step()
+        assert set(_blas_threads()) == {2}  # restored after each
+    assert seen and all(set(v) == {1} for v in seen.values()), seen
+
+
+def test_without_threadpoolctl_the_engine_runs_unchanged(monkeypatch):
+    from engine import blas_threads
+    monkeypatch.setattr(blas_threads, "ThreadpoolController", None)
+    assert not blas_threads.available()
+    solver = make_solver(spherical_cap(8, contact_line="pinned", base_radius=1.0, volume=1.0)).run()
+    assert solver.converged
