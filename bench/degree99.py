@@ -95,7 +95,7 @@ def doc_blocks(mpmath_digits: int | None = 60) -> dict[str, str]:
             f"- the exact-arithmetic degree-99 interpolant of one meridian passes through its 100 points "
             f"(residual {m['residual']:.0e}) and stays within **{m['radius_error']:.0e}** of the unit circle "
             f"between them, but its control values reach **{m['largest_control_point']:.0e}** for data of size 1.",
-            "", stamp.replace("*.", f", mpmath {mpmath.__version__} at {hp['digits']} digits.*")])
+            "", stamp[:-2] + f", mpmath {mpmath.__version__} at {hp['digits']} digits.*"])
     return blocks
 
 
@@ -108,17 +108,20 @@ def _revision() -> str:
 
 
 def block_pattern(name: str) -> re.Pattern:
-    return re.compile(rf"(<!-- BEGIN generated: {name} -->\n)(.*?)(\n<!-- END generated: {name} -->)", re.S)
+    return re.compile(rf"(<!-- BEGIN generated: {name} -->\n)(.*?)(<!-- END generated: {name} -->)", re.S)
 
 
 def write_doc(path: Path, blocks: dict[str, str]) -> None:
     """Replace each named block of ``path`` (which must have its markers) by the new text."""
     text = path.read_text()
+    for name in ("float64", "apex", "mpmath"):
+        if not block_pattern(name).search(text):
+            raise ValueError(f"{path}: no generated block {name!r} (markers <!-- BEGIN/END generated: {name} -->)")
     for name, body in blocks.items():
         pattern = block_pattern(name)
         if not pattern.search(text):
             raise ValueError(f"{path}: no generated block {name!r} (markers <!-- BEGIN/END generated: {name} -->)")
-        text = pattern.sub(lambda match: match.group(1) + body + match.group(3), text)
+        text = pattern.sub(lambda match: match.group(1) + body.rstrip("\n") + "\n" + match.group(3), text)
     path.write_text(text)
 
 
@@ -215,6 +218,7 @@ def main(argv: list[str] | None = None) -> int:
                         help="rewrite the generated blocks of this doc (docs/degree99.md) instead of printing")
     args = parser.parse_args(argv)
     if args.write_doc is not None:
+        write_doc(args.write_doc, {})  # the markers are there (fails now, not after minutes of work)
         blocks = doc_blocks(None if args.no_mpmath else 60)
         write_doc(args.write_doc, blocks)
         print(f"{args.write_doc}: rewrote the blocks {', '.join(blocks)}")
