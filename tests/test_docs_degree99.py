@@ -2,9 +2,9 @@
 
 The tables are written by ``python -m bench degree99 --write-doc docs/degree99.md``; if the code's
 numbers change, this fails until the doc is regenerated. Tolerance: one unit in the last printed
-digit; entries at rounding level (below 1e-11: a few hundred ulps of the unit hemisphere) within
-a factor of 10, since their digits depend on the BLAS build and the evaluation order. The rows at degree 31 and up are rounding noise (the doc says so): only their flag
-and their size are checked. The 60-digit block (minutes of mpmath) is not re-measured here.
+digit; entries below 1e-11 (rounding level for the doc's purpose) within a factor of 10, since
+their digits depend on the BLAS build and the evaluation order. The rows at degree 31 and up are
+rounding noise (the doc says so): only their flag and their size are checked. The 60-digit block (minutes of mpmath) is not re-measured here.
 """
 import math
 import re
