@@ -18,5 +18,6 @@ from .serialize import (droplet_from_dict, droplet_from_json, droplet_to_dict, d
                         surface_from_dict, surface_to_dict)
 from .shapes import GRID_RANGE, SHAPES, choose_cap, quartic_dome, spherical_cap
 from .solvers import METHODS, Stepper, StepRecord, make_solver, relax
+from .solvers.base import SOLVER_MAX_DEGREE, SOLVER_MIN_DEGREE, solver_degree_range
 
 __all__ = [name for name in dir() if not name.startswith("_")]
