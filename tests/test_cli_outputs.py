@@ -132,7 +132,7 @@ def test_progress_on_a_terminal_only_and_only_for_long_runs():
         clock.t += 1.0
         solver.step()
         progress.update(solver)
-        assert term.getvalue().startswith("\rstep 2/5  residual ")
+        assert term.getvalue().startswith("\r\033[Kstep 2/5  residual ")  # the line rewritten in place
     assert term.getvalue().endswith("\r\033[K")  # the line is cleared for the summary
 
 

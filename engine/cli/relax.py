@@ -259,7 +259,7 @@ class Progress:
             return
         self.last = now
         record = solver.history[-1]
-        self.stream.write(f"\rstep {solver.steps}/{solver.max_steps}  residual {record.residual:.2e}  "
+        self.stream.write(f"\r\033[Kstep {solver.steps}/{solver.max_steps}  residual {record.residual:.2e}  "
                           f"energy {record.energy:.10g}  {now - self.start:.0f} s ")
         self.stream.flush()
         self.shown = True
