@@ -1,10 +1,11 @@
-"""Drop every cache when Blender swaps data under us: file load, undo, redo."""
+"""Drop every cache when Blender swaps data under us (file load, undo, redo); convert droplets of
+files saved by older versions of the add-on on load (``versioning``)."""
 from __future__ import annotations
 
 import bpy
 from bpy.app.handlers import persistent
 
-from . import running, store
+from . import running, store, versioning
 
 
 @persistent
@@ -13,12 +14,13 @@ def _forget(*_args) -> None:
 
 
 @persistent
-def _forget_runs(*_args) -> None:
+def _loaded(*_args) -> None:
     store.clear_cache()
     running.clear()
+    versioning.upgrade_all(bpy.data.objects)
 
 
-_HOOKS = (("load_post", _forget_runs), ("undo_post", _forget), ("redo_post", _forget))
+_HOOKS = (("load_post", _loaded), ("undo_post", _forget), ("redo_post", _forget))
 
 
 def register() -> None:

@@ -2,9 +2,20 @@
 
 Buttons pass the panel's settings to the operators explicitly, so the redo panel shows and can
 change them; the operators' poll() greys out what does not apply (no droplet, a run in progress).
+
+Extending it (new modules keep their own panels):
+
+- a new panel of the tab: subclass ``DropletPanel`` (or ``NeedsDroplet``, shown only with a
+  droplet active; ``settings_layout`` gives the droplet, its settings and a property-split
+  layout) and pick a ``bl_order`` between the ones here (they are 10 apart: ``ORDER``);
+- an entry in an existing panel: a sub-panel (``bl_parent_id = "DROPLET_PT_physics"``), or
+  Blender's own ``DROPLET_PT_physics.append(draw)`` with ``draw(self, context)``; the Physics
+  panel's layout is already greyed out while the droplet is being relaxed.
+- ``wrapped_label`` writes a message over as many lines as the sidebar's width needs.
 """
 from __future__ import annotations
 
+import math
 import textwrap
 
 import bpy
@@ -13,13 +24,38 @@ from . import bake, engine_link, running, store
 from .properties import create_properties, draw_create_options, draw_perturb_options, perturb_properties
 
 
-class _DropletPanel:
+ORDER = {"create": 10, "perturb": 20, "physics": 30, "run": 40, "display": 50, "export": 60}
+_CHAR_PX = 6.5  # average width of a character of the interface font at scale 1 (for wrapping)
+
+
+def wrapped_label(layout, context, text: str, icon: str = "NONE", indent_px: int = 40) -> None:
+    """``text`` as labels wrapped to the region's width (the first line carries the icon)."""
+    region = getattr(context, "region", None)
+    scale = context.preferences.system.ui_scale if getattr(context, "preferences", None) else 1.0
+    width = (region.width if region is not None else 300) - indent_px * scale
+    chars = max(12, int(width / (_CHAR_PX * scale)))
+    col = layout.column(align=True)
+    for k, line in enumerate(textwrap.wrap(text, chars) or [""]):
+        col.label(text=line, icon=icon if k == 0 else "BLANK1" if icon != "NONE" else "NONE")
+
+
+def angle_text(context, radians: float) -> str:
+    """An angle for a label, in the scene's rotation unit (degrees unless the user chose radians)."""
+    units = getattr(getattr(context, "scene", None), "unit_settings", None)
+    if units is not None and units.system_rotation == "RADIANS":
+        return f"{radians:.5f} rad"
+    return f"{math.degrees(radians):.3f}\u00b0"
+
+
+class DropletPanel:
+    """Base of the tab's panels: the 3D view's sidebar, tab "Droplet"."""
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
     bl_category = "Droplet"
 
 
-class _NeedsDroplet(_DropletPanel):
+class NeedsDroplet(DropletPanel):
+    """Base of the panels shown only while a droplet (or its control grid) is active."""
     @classmethod
     def poll(cls, context):
         return store.active_droplet(context) is not None
@@ -33,9 +69,10 @@ class _NeedsDroplet(_DropletPanel):
         return obj, obj.droplet, layout
 
 
-class DROPLET_PT_create(_DropletPanel, bpy.types.Panel):
+class DROPLET_PT_create(DropletPanel, bpy.types.Panel):
     bl_label = "Create"
     bl_idname = "DROPLET_PT_create"
+    bl_order = ORDER["create"]
 
     def draw(self, context):
         layout = self.layout
@@ -43,8 +80,7 @@ class DROPLET_PT_create(_DropletPanel, bpy.types.Panel):
         if problem:
             box = layout.box()
             box.alert = True
-            for line in textwrap.wrap(problem, 40):
-                box.label(text=line)
+            wrapped_label(box, context, problem)
         tool = context.scene.droplet_tool
         draw_create_options(layout, tool)
         op = layout.operator("droplet.create", icon="MESH_UVSPHERE")
@@ -52,9 +88,10 @@ class DROPLET_PT_create(_DropletPanel, bpy.types.Panel):
             setattr(op, name, getattr(tool, name))
 
 
-class DROPLET_PT_perturb(_NeedsDroplet, bpy.types.Panel):
+class DROPLET_PT_perturb(NeedsDroplet, bpy.types.Panel):
     bl_label = "Perturb"
     bl_idname = "DROPLET_PT_perturb"
+    bl_order = ORDER["perturb"]
 
     def draw(self, context):
         layout = self.layout
@@ -65,27 +102,30 @@ class DROPLET_PT_perturb(_NeedsDroplet, bpy.types.Panel):
             setattr(op, name, getattr(tool, "perturb_" + name))
 
 
-class DROPLET_PT_physics(_NeedsDroplet, bpy.types.Panel):
+class DROPLET_PT_physics(NeedsDroplet, bpy.types.Panel):
     bl_label = "Physics"
     bl_idname = "DROPLET_PT_physics"
+    bl_order = ORDER["physics"]
 
     def draw(self, context):
         obj, s, layout = self.settings_layout(context)
         layout.enabled = running.session_of(obj) is None
         for name in ("method", "contact_line", "young_angle", "gravity"):
             layout.prop(s, name)
-        row = layout.row(align=True)
-        row.prop(s, "tolerance")
-        row.label(text=f"{s.tolerance:.1e}")  # the field shows at most 6 decimals
+        split = layout.split(factor=0.4, align=True)  # as property split lays it out
+        split.alignment = "RIGHT"
+        split.label(text="Tolerance")
+        split.prop(s, "tolerance_log10", text="10^")  # a float field cannot show 1e-7
         layout.prop(s, "max_steps")
         row = layout.row()
         row.label(text="Target Volume")
         row.label(text=f"{s.target_volume:.6g}")
 
 
-class DROPLET_PT_run(_NeedsDroplet, bpy.types.Panel):
+class DROPLET_PT_run(NeedsDroplet, bpy.types.Panel):
     bl_label = "Run"
     bl_idname = "DROPLET_PT_run"
+    bl_order = ORDER["run"]
 
     def draw(self, context):
         obj = store.active_droplet(context)
@@ -96,36 +136,46 @@ class DROPLET_PT_run(_NeedsDroplet, bpy.types.Panel):
         col.operator_context = "INVOKE_DEFAULT"
         col.operator("droplet.relax", icon="PLAY")
         row = col.row(align=True)
-        row.operator("droplet.step", icon="FRAME_NEXT")
-        row.operator("droplet.reset", icon="LOOP_BACK")
+        row.operator("droplet.step", text="Step", icon="FRAME_NEXT")
+        row.operator("droplet.reset", text="Reset", icon="LOOP_BACK")
         row = col.row(align=True)
-        row.operator("droplet.bake", icon="SHAPEKEY_DATA")
+        row.operator("droplet.bake", text="Bake Keys", icon="SHAPEKEY_DATA")
         row.operator("droplet.bake_clear", text="", icon="X")
         if session is not None:
-            where = f"Step {session.stepper.steps} of at most {session.stepper.max_steps}"
-            if hasattr(layout, "progress"):  # Blender 4.0+
-                layout.progress(factor=session.progress, type="BAR", text=where)
-            else:
-                layout.label(text=f"{where} ({100 * session.progress:.0f} %)")
-            layout.label(text="Esc or right-click cancels", icon="CANCEL")
+            self.draw_progress(layout, context, session)
         box = layout.box()
         grid = box.grid_flow(columns=2, even_columns=True)
         rows = [("Steps", f"{s.steps + (session.stepper.steps if session else 0)}"),
                 ("Energy", f"{s.energy:.8g}"), ("Volume", f"{s.volume:.8g}"),
                 ("Volume error", f"{s.volume_rel_error:.1e}"),
-                ("Contact angle", f"{s.contact_angle:.3f} deg"), ("Apex height", f"{s.apex_height:.6g}")]
+                ("Contact angle", angle_text(context, s.contact_angle)), ("Apex height", f"{s.apex_height:.6g}")]
         for label, value in rows:
             grid.label(text=label)
             grid.label(text=value)
         if s.message:
-            box.label(text=s.message, icon="CHECKMARK" if s.converged else "INFO")
+            wrapped_label(box, context, s.message, icon="CHECKMARK" if s.converged else "INFO")
         if bake.has_bake(obj):
             layout.label(text="Baked: play the timeline", icon="SHAPEKEY_DATA")
 
+    @staticmethod
+    def draw_progress(layout, context, session) -> None:
+        """The run's progress towards the tolerance (or the step limit, whichever is nearer)."""
+        percent = f"{100 * session.progress:.0f} %"
+        where = f"Step {session.stepper.steps}: {percent}"
+        if hasattr(layout, "progress"):  # Blender 4.0+
+            layout.progress(factor=session.progress, type="BAR", text=where)
+        else:
+            layout.label(text=where)
+        residual = session.residual
+        if residual is not None:
+            layout.label(text=f"Residual {residual:.1e} \u2192 {session.stepper.tol:.0e}")
+        layout.label(text="Esc cancels", icon="CANCEL")
 
-class DROPLET_PT_display(_NeedsDroplet, bpy.types.Panel):
+
+class DROPLET_PT_display(NeedsDroplet, bpy.types.Panel):
     bl_label = "Display"
     bl_idname = "DROPLET_PT_display"
+    bl_order = ORDER["display"]
 
     def draw(self, context):
         obj, s, layout = self.settings_layout(context)
@@ -140,7 +190,7 @@ class DROPLET_PT_display(_NeedsDroplet, bpy.types.Panel):
         row.prop(s, "resolution")
         cage = store.cage_of(obj)
         if cage is not None:
-            layout.prop(cage, "hide_viewport", text="Hide Control Grid")
+            layout.prop(cage, "hide_viewport", text="Hide Grid")
         box = layout.box()
         box.label(text=f"Legend: {s.legend_kind or 'curvature'} curvature")
         row = box.row(align=True)
@@ -152,9 +202,10 @@ class DROPLET_PT_display(_NeedsDroplet, bpy.types.Panel):
             col.label(text=f"{value:.5g}")
 
 
-class DROPLET_PT_export(_NeedsDroplet, bpy.types.Panel):
+class DROPLET_PT_export(NeedsDroplet, bpy.types.Panel):
     bl_label = "Export"
     bl_idname = "DROPLET_PT_export"
+    bl_order = ORDER["export"]
     bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):

@@ -6,7 +6,9 @@
   history, the solver and display settings, and the latest statistics. Living on the object, it
   is saved with the .blend, undone with the object, and two droplets never share it.
 
-Angles are radians internally (Blender's ANGLE subtype shows degrees); lengths and volumes use
+Every angle is in radians (subtype ANGLE: the interface shows degrees), the statistics'
+``contact_angle`` included; the engine and its command line take degrees, and the add-on converts
+at that one border (``settings``, ``limits.check_angle``, ``records``). Lengths and volumes use
 the scene's units. Limits are soft (see ``limits``): operators report out-of-range values.
 """
 from __future__ import annotations
@@ -88,6 +90,14 @@ def _reshow(self, context) -> None:
         display.show(obj, store.load(obj))
     except USER_ERRORS as exc:  # no operator to report to: the Run panel shows the message
         self.message = str(exc)
+
+
+def _get_tolerance_log10(self) -> float:
+    return math.log10(max(self.tolerance, 1e-300))
+
+
+def _set_tolerance_log10(self, value: float) -> None:
+    self.tolerance = 10.0 ** value
 
 
 def create_properties() -> dict:
@@ -233,6 +243,12 @@ class DropletSettings(bpy.types.PropertyGroup):
                                 description="The unperturbed state at creation (JSON), for Reset")
     history: StringProperty(name="History", options={"HIDDEN"},
                             description="Per-step records of all relaxations since creation or reset (JSON)")
+    tolerance_log10: FloatProperty(name="Tolerance (Power of Ten)", get=_get_tolerance_log10,
+                                   set=_set_tolerance_log10, options={"HIDDEN"},
+                                   soft_min=math.log10(limits.TOLERANCE[0]), soft_max=math.log10(limits.TOLERANCE[1]),
+                                   precision=1, step=100,
+                                   description="The tolerance as a power of ten (-7 is 1e-7), the way the panel "
+                                               "shows it: a plain field cannot show so small a number")
     # display
     resolution: IntProperty(name="Resolution", default=0, soft_min=limits.RESOLUTION[0],
                             soft_max=limits.RESOLUTION[1], update=_reshow,
@@ -265,9 +281,14 @@ class DropletSettings(bpy.types.PropertyGroup):
     volume: FloatProperty(name="Volume", options={"HIDDEN"}, precision=8)
     target_volume: FloatProperty(name="Target Volume", options={"HIDDEN"}, precision=8)
     volume_rel_error: FloatProperty(name="Volume Error", options={"HIDDEN"})
-    contact_angle: FloatProperty(name="Contact Angle", options={"HIDDEN"},
-                                 description="Mean contact angle (degrees)")
-    apex_height: FloatProperty(name="Apex Height", options={"HIDDEN"})
+    contact_angle: FloatProperty(name="Contact Angle", options={"HIDDEN"}, subtype="ANGLE",
+                                 description="Mean contact angle of the current state (radians, as every "
+                                             "angle in Blender; the interface shows degrees)")
+    apex_height: FloatProperty(name="Apex Height", options={"HIDDEN"}, subtype="DISTANCE", unit="LENGTH",
+                               description="Height of the highest point of the current state")
+    version: IntProperty(name="Settings Version", options={"HIDDEN"}, default=0,
+                         description="Layout of these settings (files from older add-on versions are "
+                                     "converted on load)")
     converged: BoolProperty(name="Converged", options={"HIDDEN"})
     message: StringProperty(name="Message", options={"HIDDEN"})
 

@@ -7,6 +7,7 @@ the state through the engine's diagnostics).
 from __future__ import annotations
 
 import json
+import math
 
 from .limits import InputError
 
@@ -37,14 +38,14 @@ def append_history(obj, records) -> None:
 
 
 def record_stats(obj, diagnostics, converged: bool | None = None, message: str | None = None) -> None:
-    """Write the numbers the Run panel shows."""
+    """Write the numbers the Run panel shows: the current state's (contact angle in radians)."""
     s = obj.droplet
     d = diagnostics
     s.energy = d.energy
     s.volume = d.volume
     s.target_volume = d.target_volume
     s.volume_rel_error = d.volume_rel_error
-    s.contact_angle = d.contact_angle_deg["mean"]
+    s.contact_angle = math.radians(d.contact_angle_deg["mean"])  # the engine's degrees, Blender's radians
     s.apex_height = d.apex_height
     if converged is not None:
         s.converged = converged

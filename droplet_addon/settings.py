@@ -2,7 +2,9 @@
 
 Each droplet object carries its own method, contact line, Young angle, gravity, tolerance and
 step limit (``Object.droplet``); operators read them here, with the range checks that name the
-parameter, and adopt a new droplet's physics into them at creation.
+parameter, and adopt a new droplet's physics into them at creation. The checks take any object
+with those attributes (the droplet's settings, or an operator's values before they are written),
+so an operator can refuse bad values before it changes anything.
 """
 from __future__ import annotations
 
@@ -10,19 +12,35 @@ import math
 
 from . import engine_link, limits
 
+
+def physics_from(values) -> dict:
+    """The solver-facing physics of ``values`` (settings or an operator), checked (names and ranges
+    in errors). Angles arrive in radians (Blender) and leave in degrees (the engine)."""
+    young = limits.check_angle("young_angle", values.young_angle, limits.YOUNG_ANGLE_DEG)
+    gravity = limits.check_range("gravity", values.gravity, limits.GRAVITY, "(1/length^2)")
+    return {"contact_line": values.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
+
+
+def options_from(values) -> dict:
+    """The solver options of ``values`` (settings or an operator), checked."""
+    return {"method": values.method.lower(),
+            "tol": float(limits.check_range("tolerance", values.tolerance, limits.TOLERANCE)),
+            "max_steps": int(limits.check_range("max_steps", values.max_steps, limits.MAX_STEPS))}
+
+
+def check(values) -> None:
+    """InputError naming the first out-of-range solver value of ``values``, else nothing."""
+    physics_from(values)
+    options_from(values)
+
+
 def physics_changes(obj) -> dict:
-    """The solver-facing physics from the object's settings, checked (names and ranges in errors)."""
-    s = obj.droplet
-    young = limits.check_angle("young_angle", s.young_angle, limits.YOUNG_ANGLE_DEG)
-    gravity = limits.check_range("gravity", s.gravity, limits.GRAVITY, "(1/length^2)")
-    return {"contact_line": s.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
+    """The solver-facing physics from the object's settings, checked."""
+    return physics_from(obj.droplet)
 
 
 def solver_options(obj) -> dict:
-    s = obj.droplet
-    return {"method": s.method.lower(),
-            "tol": float(limits.check_range("tolerance", s.tolerance, limits.TOLERANCE)),
-            "max_steps": int(limits.check_range("max_steps", s.max_steps, limits.MAX_STEPS))}
+    return options_from(obj.droplet)
 
 
 def with_settings(obj, drop):

@@ -1,18 +1,20 @@
 """Everything a relaxation changes on a droplet's objects, copied so that Esc can put it back exactly.
 
 The stored JSON state is not touched until a modal run finishes, so a snapshot holds what the
-ticks overwrite: surface vertices and attributes, control-grid vertices, the statistics and
-legend on the object, and any baked shape keys (a run removes a stale bake).
+ticks overwrite: surface vertices and attributes, control-grid vertices, the statistics, legend
+and solver settings on the object, and any baked shape keys (a run removes a stale bake).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from . import bake, mesh_io, store
+from .properties import solver_properties
 
 _SETTINGS = ("steps", "energy", "volume", "target_volume", "volume_rel_error", "contact_angle", "apex_height",
              "converged", "message", "legend_low", "legend_center", "legend_high", "legend_kind",
-             "color_low", "color_center", "color_high", "history", "state", "token")
+             "color_low", "color_center", "color_high", "history", "state", "token",
+             *solver_properties())  # the run's settings too: Esc puts back what the call changed
 
 
 def _vertices(mesh) -> np.ndarray:

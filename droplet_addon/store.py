@@ -14,7 +14,7 @@ from __future__ import annotations
 import uuid
 from dataclasses import dataclass
 
-from . import engine_link, limits
+from . import engine_link, limits, versioning
 from .limits import InputError
 
 
@@ -78,6 +78,7 @@ def _key(obj) -> tuple[str, str]:
 
 def load(obj):
     """The Droplet stored on ``obj``; InputError naming the problem if the stored state is damaged."""
+    versioning.upgrade(obj)  # a droplet appended from an old file (loaded ones are upgraded on load)
     settings = obj.droplet
     entry = _cache.get(_key(obj))
     if entry is not None and entry.token == settings.token and settings.token:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from engine.droplet import bump_perturbation, make_solver, spherical_cap
-from engine.host import RelaxSession, TickBudget, status_text
+from engine.host import RelaxSession, TickBudget, status_text, tolerance_progress
 
 
 class Clock:
@@ -115,6 +115,32 @@ def test_session_reproduces_a_plain_run_bit_for_bit():
     assert ticks > 1  # it really was sliced
     np.testing.assert_array_equal(s.stepper.state.points, plain.state.points)
     assert [r.energy for r in s.stepper.history] == [r.energy for r in plain.history]
+
+
+def test_tolerance_progress_is_the_log_residual_way_to_the_tolerance():
+    # from 1e-1 down to tol 1e-7 is six decades: 1e-4 is half way, 1e-6 five sixths
+    assert tolerance_progress([1e-1, 1e-2, 1e-4], 1e-7) == pytest.approx(0.5)
+    assert tolerance_progress([1e-1, 1e-6], 1e-7) == pytest.approx(5 / 6)
+    assert tolerance_progress([1e-1, 1e-4, 1e-3], 1e-7) == pytest.approx(0.5)  # never goes back
+    assert tolerance_progress([1e-1, 1e-8], 1e-7) == 1.0 and tolerance_progress([1e-9], 1e-7) == 1.0
+    assert tolerance_progress([1e-1, 2e-1], 1e-7) == 0.0 and tolerance_progress([], 1e-7) == 0.0
+
+
+def test_a_real_run_shows_progress_towards_the_tolerance_not_the_step_limit():
+    """A run that converges in a few dozen of 100000 allowed steps: the progress follows the
+    residual (most of the way before the end), where steps / max_steps would read 0 %."""
+    stepper = make_solver(bump_perturbation(spherical_cap(12), 0.04, 0.3), max_steps=100000, tol=1e-7)
+    s = RelaxSession(stepper, show=lambda d: None, capture=lambda: None, restore=lambda snap: None)
+    seen = []
+    while not stepper.done:
+        stepper.step()
+        seen.append(s.progress)
+    assert stepper.converged and stepper.steps < 1000
+    assert all(b >= a for a, b in zip(seen, seen[1:])) and seen[-1] == 1.0
+    residuals = [r.residual for r in stepper.history]
+    half = next(i for i, r in enumerate(residuals) if r <= np.sqrt(residuals[0] * 1e-7))  # half way in log
+    assert seen[half] >= 0.5 > seen[0] and seen[half] > 100 * stepper.steps / 100000
+    assert s.residual == residuals[-1]
 
 
 def test_status_text_shows_step_energy_volume_error_and_angle():

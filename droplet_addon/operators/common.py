@@ -6,7 +6,9 @@ report and a cancelled operator; from a script, bpy.ops raises RuntimeError with
 """
 from __future__ import annotations
 
-from .. import bake, display, engine_link, records, running, store
+from types import SimpleNamespace
+
+from .. import bake, display, engine_link, records, running, settings, store
 from ..engine_link import EngineUnavailable
 from ..limits import InputError
 from ..properties import solver_properties
@@ -65,7 +67,9 @@ class SolverProperties:
     properties synced with the droplet's settings.
 
     A property the caller set (a script argument, the redo panel) is written to the object; any
-    other takes the object's value, so the redo panel shows what was used.
+    other takes the object's value, so the redo panel shows what was used. The values are checked
+    before anything is written, and ``guarded`` puts the settings back if the run is refused later:
+    a refused call leaves the droplet exactly as it was.
     """
     SOLVER_FIELDS = tuple(solver_properties())
 
@@ -73,10 +77,30 @@ class SolverProperties:
     def poll(cls, context):
         return poll_droplet(cls, context)
 
+    def chosen_settings(self, obj) -> dict:
+        """The solver values this call uses: those the caller set, else the droplet's."""
+        current = obj.droplet
+        return {name: getattr(self, name) if self.properties.is_property_set(name) else getattr(current, name)
+                for name in self.SOLVER_FIELDS}
+
     def sync_settings(self, obj) -> None:
-        settings = obj.droplet
-        for name in self.SOLVER_FIELDS:
+        """Check the values this call uses (InputError naming the first bad one), then write them."""
+        chosen = self.chosen_settings(obj)
+        settings.check(SimpleNamespace(**chosen))
+        for name, value in chosen.items():
             if self.properties.is_property_set(name):
-                setattr(settings, name, getattr(self, name))
+                setattr(obj.droplet, name, value)
             else:
-                setattr(self, name, getattr(settings, name))
+                setattr(self, name, value)
+
+    def guarded(self, obj, action):
+        """``action()`` after sync_settings; if either raises a user error, the droplet's solver
+        settings are put back as they were before the error propagates."""
+        before = {name: getattr(obj.droplet, name) for name in self.SOLVER_FIELDS}
+        try:
+            self.sync_settings(obj)
+            return action()
+        except USER_ERRORS:
+            for name, value in before.items():
+                setattr(obj.droplet, name, value)
+            raise

@@ -1,11 +1,12 @@
 """droplet.create: a new droplet object (tessellated NURBS surface) and its control-grid object."""
 from __future__ import annotations
 
+import math
 import uuid
 
 import bpy
 
-from .. import display, engine_link, limits, material, settings
+from .. import display, engine_link, limits, material, settings, versioning
 from ..limits import InputError
 from ..properties import add_properties, create_properties, draw_create_options
 from .common import USER_ERRORS, adopt, fail, set_poll_message
@@ -53,6 +54,7 @@ def new_droplet_objects(context, drop, name: str = "Droplet"):
     obj.data.materials.append(material.curvature_material())
     s = obj.droplet
     s.role, s.uid, s.partner = "SURFACE", uuid.uuid4().hex, cage
+    s.version = versioning.SETTINGS_VERSION
     cage.droplet.role, cage.droplet.uid, cage.droplet.partner = "CAGE", s.uid, obj
     settings.adopt_physics(obj, drop)
     adopt(obj, drop, "created")  # display.show builds both meshes: they have no vertices yet
@@ -87,7 +89,7 @@ class DROPLET_OT_create(bpy.types.Operator):
         m, n = drop.shape
         self.report({"INFO"}, f"Created {obj.name!r}: {drop.layout} {m} x {n} grid, degree {drop.degree}, "
                               f"volume {drop.physics.volume:.6g}, "
-                              f"contact angle {obj.droplet.contact_angle:.2f} deg")
+                              f"contact angle {math.degrees(obj.droplet.contact_angle):.2f} deg")
         return {"FINISHED"}
 
     def draw(self, context):

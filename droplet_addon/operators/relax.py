@@ -9,6 +9,8 @@ runs (undoing under a running solver would pull the object from under it). Calle
 """
 from __future__ import annotations
 
+import math
+
 import bpy
 from bpy.props import FloatProperty
 
@@ -42,11 +44,15 @@ def advance_synchronously(op, context, advance):
     Returns (object, solver), or the operator's CANCELLED result after reporting a user error.
     """
     obj = store.active_droplet(context)
-    try:
-        op.sync_settings(obj)
+
+    def run():
         solver = solver_for(obj)
-        bake.clear(obj)
         advance(solver)
+        return solver
+
+    try:
+        solver = op.guarded(obj, run)  # nothing on the object changes before this succeeds
+        bake.clear(obj)
         commit(obj, solver)
         display.show(obj, solver.state)
     except USER_ERRORS as exc:
@@ -77,15 +83,15 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
         if context.window is None:  # no window to put a timer on: run it through
             return self.execute(context)
         obj = store.active_droplet(context)
+        before = snapshot.capture(obj)  # before the call's settings are written: Esc puts them back too
         try:
-            self.sync_settings(obj)
-            solver = solver_for(obj)
+            solver = self.guarded(obj, lambda: solver_for(obj))
         except USER_ERRORS as exc:
             return fail(self, exc)
         self._name = obj.name_full
         self._uid = obj.droplet.uid
         self._session = engine_link.host().RelaxSession(
-            solver, show=self._show, capture=lambda: snapshot.capture(obj),
+            solver, show=self._show, capture=lambda: before,
             restore=self._restore, budget_s=self.budget_ms / 1000.0)
         bake.clear(obj)  # the snapshot holds it; Esc brings it back
         wm = context.window_manager
@@ -133,7 +139,7 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
             rec = tick.records[-1]
             s = obj.droplet
             s.energy, s.volume, s.volume_rel_error = rec.energy, rec.volume, rec.volume_rel_error
-            s.contact_angle = rec.contact_angle_deg
+            s.contact_angle = math.radians(rec.contact_angle_deg)
             s.message = f"relaxing: step {self._session.stepper.steps}"
         context.window_manager.progress_update(int(100 * self._session.progress))
         self._status(context, self._session.status())

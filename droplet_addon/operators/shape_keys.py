@@ -30,18 +30,23 @@ class DROPLET_OT_bake(SolverProperties, bpy.types.Operator):
     frames_per_key: IntProperty(name="Frames per Key", default=4, min=1, max=1000,
                                 description="Timeline frames between two recorded states")
 
+    def relax_and_bake(self, obj, scene):
+        """Relax a solver from the droplet's state, write the chosen states as shape keys; return
+        (solver, vertex arrays written)."""
+        solver = solver_for(obj)
+        states = [store.load(obj)]  # key 0: what the user sees now (the solver first restores the volume)
+        solver.run(callback=lambda s: states.append(s.state))
+        chosen = pick(len(states), self.max_keys)
+        frames = [store.tessellator(obj, states[i]).update(states[i]).vertices for i in chosen]
+        names = [f"{bake.KEY_PREFIX}step {i}" for i in chosen]
+        bake.write(obj, frames, names, scene.frame_start, self.frames_per_key)
+        return solver, frames
+
     def execute(self, context):
         obj = store.active_droplet(context)
         scene = context.scene
         try:
-            self.sync_settings(obj)
-            solver = solver_for(obj)
-            states = [store.load(obj)]  # key 0: what the user sees now (the solver first restores the volume)
-            solver.run(callback=lambda s: states.append(s.state))
-            chosen = pick(len(states), self.max_keys)
-            frames = [store.tessellator(obj, states[i]).update(states[i]).vertices for i in chosen]
-            names = [f"{bake.KEY_PREFIX}step {i}" for i in chosen]
-            bake.write(obj, frames, names, scene.frame_start, self.frames_per_key)
+            solver, frames = self.guarded(obj, lambda: self.relax_and_bake(obj, scene))
         except USER_ERRORS as exc:
             return fail(self, exc)
         first = scene.frame_start

@@ -7,8 +7,9 @@
 from .colormap import (COLOR_KINDS, ColorLegend, curvature_colors, diverging_rgba, legend_for,
                        principal_curvatures)
 from .history import HISTORY_FIELDS, history_csv
-from .session import RelaxSession, TickBudget, TickReport, status_text
+from .session import RelaxSession, TickBudget, TickReport, status_text, tolerance_progress
 
 __all__ = ["COLOR_KINDS", "ColorLegend", "curvature_colors", "diverging_rgba", "legend_for",
            "principal_curvatures",
-           "HISTORY_FIELDS", "history_csv", "RelaxSession", "TickBudget", "TickReport", "status_text"]
+           "HISTORY_FIELDS", "history_csv", "RelaxSession", "TickBudget", "TickReport", "status_text",
+           "tolerance_progress"]

@@ -14,6 +14,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+import numpy as np
+
 DEFAULT_BUDGET_S = 0.030
 _SMOOTHING = 0.5  # weight of the newest step in the step-time estimate
 
@@ -78,10 +80,22 @@ class RelaxSession:
 
     @property
     def progress(self) -> float:
-        """Fraction in [0, 1]: steps over the step limit, 1 once done."""
+        """Fraction in [0, 1], 1 once done: the larger of the steps over the step limit and the
+        residual's way down to the tolerance (``tolerance_progress``), since either ends the run."""
         if self.stepper.done:
             return 1.0
-        return min(1.0, self.stepper.steps / max(1, self.stepper.max_steps))
+        steps = min(1.0, self.stepper.steps / max(1, self.stepper.max_steps))
+        tol = getattr(self.stepper, "tol", None)
+        residuals = [_field(rec, "residual") for rec in self.stepper.history]
+        if tol is None or not residuals or residuals[0] is None:
+            return steps
+        return max(steps, tolerance_progress(residuals, tol))
+
+    @property
+    def residual(self) -> float | None:
+        """The latest step's residual (None before the first step or if the records lack it)."""
+        history = self.stepper.history
+        return _field(history[-1], "residual") if history else None
 
     def _step(self) -> bool:
         if self.stepper.done:
@@ -110,6 +124,25 @@ class RelaxSession:
         history = self.stepper.history
         return status_text(history[-1] if history else None, self.stepper.steps,
                            self.stepper.max_steps, self.stepper.message if self.stepper.done else None)
+
+
+def _field(record, name: str):
+    """A field of a step record (a StepRecord or its dict), None if it has none."""
+    return record.get(name) if isinstance(record, dict) else getattr(record, name, None)
+
+
+def tolerance_progress(residuals, tol: float) -> float:
+    """How far the residual has come down to ``tol``, in [0, 1], on a log scale:
+    log(r0 / r) / log(r0 / tol) with r0 the first residual and r the smallest so far (so it never
+    goes back). A solver's residual falls roughly geometrically, so this grows about evenly with
+    the steps, where steps over the step limit would sit near 0 % for a run that converges."""
+    r = np.asarray([x for x in residuals if x is not None and np.isfinite(x)], dtype=float)
+    if r.size == 0 or not tol > 0:
+        return 0.0
+    r0, best = max(float(r[0]), 1e-300), max(float(r.min()), 1e-300)
+    if r0 <= tol or best <= tol:
+        return 1.0
+    return float(min(1.0, max(0.0, np.log(r0 / best) / np.log(r0 / tol))))
 
 
 def status_text(record, steps: int, max_steps: int, message: str | None = None) -> str:

@@ -185,4 +185,4 @@ def test_seed_method_relaxes_towards_the_hemisphere(bpy):
     # step 1 restores the volume the bump added (the angle drops below 90); the seed method's moves
     # then bring it back towards the pinned hemisphere's 90 degrees
     first = rows[0]["contact_angle_deg"]
-    assert abs(s.contact_angle - 90.0) < abs(first - 90.0) - 0.5, (first, s.contact_angle)
+    assert abs(math.degrees(s.contact_angle) - 90.0) < abs(first - 90.0) - 0.5, (first, s.contact_angle)

@@ -34,7 +34,7 @@ def test_create_without_arguments_is_a_unit_hemisphere_on_a_32_grid(bpy):
     np.testing.assert_allclose(v[np.argmax(v[:, 2])], [0, 0, 1], atol=1e-6)  # apex
     assert s["physics"]["volume"] == pytest.approx(2 * math.pi / 3, rel=1e-12)
     assert obj.droplet.target_volume == pytest.approx(2 * math.pi / 3, rel=1e-6)  # float32 display copy
-    assert obj.droplet.contact_angle == pytest.approx(90.0, abs=0.01)
+    assert math.degrees(obj.droplet.contact_angle) == pytest.approx(90.0, abs=0.01)
     # tessellated finer than the grid; the control grid is its own visible object
     grid = cage(obj)
     assert grid.name in bpy.context.scene.objects and grid.parent is obj and grid.visible_get()
@@ -93,7 +93,7 @@ def test_cap_by_contact_angle_is_a_sphere_piece(bpy, angle):
     assert v[:, 2].max() == pytest.approx(cap_height(0.5, angle), rel=1e-5)
     assert json.loads(obj.droplet.state)["physics"]["volume"] == pytest.approx(cap_volume(0.5, angle),
                                                                                rel=1e-10)
-    assert obj.droplet.contact_angle == pytest.approx(angle, abs=0.05)
+    assert math.degrees(obj.droplet.contact_angle) == pytest.approx(angle, abs=0.05)
     if angle > 90:  # overhangs its base
         assert np.hypot(v[:, 0], v[:, 1]).max() == pytest.approx(R, rel=1e-4)
 
@@ -101,7 +101,7 @@ def test_cap_by_contact_angle_is_a_sphere_piece(bpy, angle):
 def test_cap_by_volume_and_base_radius(bpy):
     obj = create(bpy, size_by="VOLUME", volume=1.0, base_radius=1.0)
     # closed form: theta = 59.6844 deg, h = 0.573684 (issue 3)
-    assert obj.droplet.contact_angle == pytest.approx(59.6844, abs=0.01)
+    assert math.degrees(obj.droplet.contact_angle) == pytest.approx(59.6844, abs=0.01)
     assert vertices(obj)[:, 2].max() == pytest.approx(0.573684, rel=1e-5)
 
 

@@ -95,7 +95,7 @@ def test_relax_from_a_bump_returns_to_the_hemisphere(bpy):
     assert bpy.ops.droplet.relax() == {"FINISHED"}
     s = obj.droplet
     assert s.converged and s.steps > 0
-    assert s.contact_angle == pytest.approx(90.0, abs=0.05)
+    assert math.degrees(s.contact_angle) == pytest.approx(90.0, abs=0.05)
     assert s.apex_height == pytest.approx(1.0, rel=1e-4)
     assert abs(s.volume_rel_error) < 1e-9
     np.testing.assert_allclose(np.linalg.norm(vertices(obj), axis=1), 1.0, atol=2e-4)
@@ -109,7 +109,7 @@ def test_relax_free_line_settles_at_the_young_angle(bpy):
     assert (s.contact_line, s.young_angle) == ("FREE", pytest.approx(math.radians(60.0)))  # written back
     theta = math.degrees(float(np.float32(math.radians(60.0))))
     a, h = cap_of_volume(1.0, theta)   # issue 3: a = 0.997458, h = 0.575882
-    assert s.contact_angle == pytest.approx(theta, abs=0.05)
+    assert math.degrees(s.contact_angle) == pytest.approx(theta, abs=0.05)
     v = vertices(obj)
     assert v[:, 2].max() == pytest.approx(h, rel=1e-4)
     base = v[np.abs(v[:, 2]) < 1e-9][:, :2]
@@ -129,7 +129,7 @@ def test_relax_with_gravity_matches_the_pinned_young_laplace_drop(bpy):
     # the unit base stays pinned, the hemisphere's volume is kept: h = 0.78699, theta = 130.625 degrees
     ref = reference_solutions().young_laplace_pinned(2 * math.pi / 3, 1.0, 5.0)
     assert obj.droplet.apex_height == pytest.approx(ref["h"], rel=5e-4)
-    assert obj.droplet.contact_angle == pytest.approx(ref["theta"], abs=0.05)
+    assert math.degrees(obj.droplet.contact_angle) == pytest.approx(ref["theta"], abs=0.05)
 
 
 def test_relax_invoke_default_runs_to_the_end_without_a_window(bpy):
@@ -259,5 +259,29 @@ def test_cap_above_90_degrees_relaxes_and_keeps_its_overhang(bpy):
     bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.03, width=0.3)
     bpy.ops.droplet.relax()
     theta = math.degrees(float(np.float32(math.radians(120.0))))
-    assert obj.droplet.contact_angle == pytest.approx(theta, abs=0.05)
+    assert math.degrees(obj.droplet.contact_angle) == pytest.approx(theta, abs=0.05)
     assert obj.droplet.apex_height == pytest.approx(cap_height(1.0, theta), rel=1e-4)
+
+
+def test_statistics_hold_the_current_states_values_with_the_angle_in_radians(bpy, addon):
+    """After every operator, Object.droplet's contact_angle (radians), volume and apex height are
+    the engine's diagnostics of the stored state."""
+    import sys
+    eng = sys.modules[f"{addon.__name__}.engine.droplet"]
+    obj = create(bpy, grid=12, size_by="ANGLE", contact_angle=math.radians(70.0))
+
+    def check(what):
+        d = eng.diagnose(eng.droplet_from_json(obj.droplet.state))
+        s = obj.droplet
+        assert s.contact_angle == pytest.approx(math.radians(d.contact_angle_deg["mean"]), rel=1e-6), what
+        assert s.volume == pytest.approx(d.volume, rel=1e-6) and s.energy == pytest.approx(d.energy, rel=1e-6)
+        assert s.apex_height == pytest.approx(d.apex_height, rel=1e-6), what
+
+    check("create")
+    assert math.degrees(obj.droplet.contact_angle) == pytest.approx(70.0, abs=0.05)
+    for name, kwargs in (("perturb", {"kind": "BUMP", "amplitude": 0.05, "width": 0.3}), ("step", {}),
+                         ("relax", {"max_steps": 5}), ("relax", {}), ("reset", {})):
+        assert getattr(bpy.ops.droplet, name)(**kwargs) == {"FINISHED"}
+        check(name)
+    prop = obj.droplet.bl_rna.properties["contact_angle"]
+    assert (prop.subtype, prop.unit) == ("ANGLE", "ROTATION")

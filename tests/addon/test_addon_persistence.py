@@ -83,3 +83,28 @@ def test_duplicated_droplet_is_independent_of_its_original(bpy):
     activate(bpy, a)
     bpy.ops.droplet.perturb(kind="BUMP", amplitude=0.0, width=0.3)
     np.testing.assert_allclose(points(a), np.asarray(json.loads(a.droplet.start_state)["points"]), atol=1e-15)
+
+
+def test_a_file_from_before_the_settings_version_gets_its_contact_angle_in_radians(bpy, tmp_path):
+    """Version 0 files stored the statistic contact_angle in degrees: loading converts it once."""
+    obj = create(bpy, size_by="ANGLE", contact_angle=math.radians(60.0), grid=12)
+    assert obj.droplet.version == 1
+    radians = obj.droplet.contact_angle
+    assert radians == pytest.approx(math.radians(60.0), abs=1e-3)
+    obj.droplet.version, obj.droplet.contact_angle = 0, math.degrees(radians)  # as an old file has it
+    path = tmp_path / "old.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    loaded = bpy.data.objects["Droplet"]
+    assert loaded.droplet.version == 1 and loaded.droplet.contact_angle == pytest.approx(radians, rel=1e-6)
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))                 # converted once, not on every load
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    assert bpy.data.objects["Droplet"].droplet.contact_angle == pytest.approx(radians, rel=1e-6)
+
+
+def test_an_old_droplet_not_seen_by_the_load_handler_is_converted_when_an_operator_reads_it(bpy, tmp_path):
+    obj = create(bpy, grid=10)
+    radians = obj.droplet.contact_angle
+    obj.droplet.version, obj.droplet.contact_angle = 0, math.degrees(radians)  # e.g. appended from an old file
+    assert bpy.ops.droplet.export_nurbs(filepath=str(tmp_path / "n.json")) == {"FINISHED"}
+    assert obj.droplet.version == 1 and obj.droplet.contact_angle == pytest.approx(radians, rel=1e-6)
