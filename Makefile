@@ -85,7 +85,7 @@ demo: venv extension
 	@profile=$$(mktemp -d -t droplet-profile-XXXXXX); \
 	trap 'rm -rf "$$profile"' EXIT; \
 	$(PY) -m addon_build.install $(EXTENSION_ZIP) "$$profile" && \
-	BLENDER_USER_RESOURCES="$$profile" $(PY) examples/relax_droplet.py --out $(OUT)
+	BLENDER_USER_RESOURCES="$$profile" $(PY) examples/relax_droplet.py --out $(OUT) --gravity 3
 
 loft-table: venv
 	$(PY) -m engine loft-table

@@ -110,8 +110,10 @@ class DROPLET_PT_physics(NeedsDroplet, bpy.types.Panel):
     def draw(self, context):
         obj, s, layout = self.settings_layout(context)
         layout.enabled = running.session_of(obj) is None
-        for name in ("method", "contact_line", "young_angle", "gravity"):
-            layout.prop(s, name)
+        layout.prop(s, "method")
+        layout.prop(s, "contact_line", text="Line", expand=True)  # short labels: a narrow sidebar cuts them
+        layout.prop(s, "young_angle", text="Young \u03b8")
+        layout.prop(s, "gravity")
         split = layout.split(factor=0.4, align=True)  # as property split lays it out
         split.alignment = "RIGHT"
         split.label(text="Tolerance")

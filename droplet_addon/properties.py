@@ -30,6 +30,8 @@ SIZE_ITEMS = [
     ("HEMISPHERE", "Hemisphere", "A 90 degree cap of the given base radius (dome: height = half width)"),
     ("VOLUME", "Volume", "Base radius and volume fix the cap (dome: half width and volume)"),
     ("ANGLE", "Contact Angle", "Base radius and contact angle fix the cap (caps only)"),
+    ("VOLUME_ANGLE", "Volume and Angle", "Volume and contact angle fix the cap; its base radius follows "
+                                         "(caps only)"),
 ]
 PERTURB_ITEMS = [
     ("RANDOM", "Random", "Move random data points along the surface normal by up to the amplitude"),
@@ -177,11 +179,13 @@ def draw_create_options(layout, owner) -> None:
     apply to its size_by."""
     _split(layout)
     col = layout.column()
-    for name in ("shape", "grid", "degree", "size_by", "base_radius"):
+    for name in ("shape", "grid", "degree", "size_by"):
         col.prop(owner, name)
-    if owner.size_by == "VOLUME":
+    if owner.size_by != "VOLUME_ANGLE":
+        col.prop(owner, "base_radius")
+    if owner.size_by in {"VOLUME", "VOLUME_ANGLE"}:
         col.prop(owner, "volume")
-    elif owner.size_by == "ANGLE":
+    if owner.size_by in {"ANGLE", "VOLUME_ANGLE"}:
         col.prop(owner, "contact_angle")
 
 

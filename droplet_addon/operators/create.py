@@ -20,23 +20,19 @@ def build_droplet(op):
     if degree > grid - 1:
         raise InputError(f"degree must be at most grid - 1 = {grid - 1} for a {grid} x {grid} grid, "
                          f"got {degree}")
-    radius = limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)")
-    volume = (limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
-              if op.size_by == "VOLUME" else None)
+    by_volume = op.size_by in {"VOLUME", "VOLUME_ANGLE"}
+    by_angle = op.size_by in {"ANGLE", "VOLUME_ANGLE"}
+    radius = (None if op.size_by == "VOLUME_ANGLE"
+              else limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)"))
+    volume = limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)") if by_volume else None
     if op.shape == "DOME":
-        if op.size_by == "ANGLE":
+        if by_angle:
             raise InputError("size_by: a quartic dome is sized by its half width and volume (or height), "
                              "not by a contact angle")
         return eng.quartic_dome(grid=grid, degree=degree, half_width=radius, volume=volume)
-    kwargs = {"base_radius": radius}
-    if op.size_by == "VOLUME":
-        kwargs["volume"] = volume
-    elif op.size_by == "ANGLE":
-        kwargs["contact_angle"] = limits.check_angle("contact_angle", op.contact_angle,
-                                                     limits.CONTACT_ANGLE_DEG)
-    else:
-        kwargs["contact_angle"] = 90.0
-    return eng.spherical_cap(grid=grid, degree=degree, **kwargs)
+    angle = (limits.check_angle("contact_angle", op.contact_angle, limits.CONTACT_ANGLE_DEG) if by_angle
+             else None if by_volume else 90.0)
+    return eng.spherical_cap(grid=grid, degree=degree, base_radius=radius, volume=volume, contact_angle=angle)
 
 
 def new_droplet_objects(context, drop, name: str = "Droplet"):

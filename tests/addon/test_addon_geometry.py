@@ -105,6 +105,20 @@ def test_cap_by_volume_and_base_radius(bpy):
     assert vertices(obj)[:, 2].max() == pytest.approx(0.573684, rel=1e-5)
 
 
+@pytest.mark.parametrize("angle", [60.0, 120.0])
+def test_cap_by_volume_and_contact_angle_takes_the_base_radius_that_follows(bpy, angle):
+    t = float(np.float32(math.radians(angle)))
+    obj = create(bpy, size_by="VOLUME_ANGLE", volume=1.0, contact_angle=t, base_radius=5.0, grid=24)
+    # V = pi R^3 (1 - cos t)^2 (2 + cos t) / 3, base radius a = R sin t (the 5.0 given is not used)
+    R = (3.0 / (math.pi * (1 - math.cos(t)) ** 2 * (2 + math.cos(t)))) ** (1 / 3)
+    v = vertices(obj)
+    base = v[np.abs(v[:, 2]) < 1e-9]
+    np.testing.assert_allclose(np.hypot(base[:, 0], base[:, 1]), R * math.sin(t), rtol=1e-6)
+    assert v[:, 2].max() == pytest.approx(R * (1 - math.cos(t)), rel=1e-5)
+    assert json.loads(obj.droplet.state)["physics"]["volume"] == pytest.approx(1.0, rel=1e-12)
+    assert obj.droplet.contact_angle == pytest.approx(t, abs=1e-3)
+
+
 def test_quartic_dome_over_its_square(bpy):
     obj = create(bpy, shape="DOME", grid=16, size_by="VOLUME", volume=0.5, base_radius=1.5)
     v = vertices(obj)

@@ -170,13 +170,14 @@ class RecordingLayout:
         pass
 
 
-@pytest.mark.parametrize("case", ["HEMISPHERE", "VOLUME", "ANGLE", "RANDOM", "BUMP", "SELECTED", "MOVED"])
+@pytest.mark.parametrize("case", ["HEMISPHERE", "VOLUME", "ANGLE", "VOLUME_ANGLE", "RANDOM", "BUMP", "SELECTED",
+                                  "MOVED"])
 def test_panel_and_redo_panel_draw_the_options_that_apply(addon, bpy, case):
     """The sidebar (Scene.droplet_tool, perturb_ names) and the redo panels (operator properties) draw
     through one function each: every drawn name exists on both, and only the options that apply."""
     props = importlib.import_module(f"{addon.__name__}.droplet_addon.properties")
     tool = bpy.context.scene.droplet_tool
-    create = case in ("HEMISPHERE", "VOLUME", "ANGLE")
+    create = case in ("HEMISPHERE", "VOLUME", "ANGLE", "VOLUME_ANGLE")
     op_name = "create" if create else "perturb"
     operator_props = set(getattr(bpy.ops.droplet, op_name).get_rna_type().properties.keys())
     prefix = "" if create else "perturb_"
@@ -189,8 +190,9 @@ def test_panel_and_redo_panel_draw_the_options_that_apply(addon, bpy, case):
     names = [name[len(prefix):] for owner, name in layout.drawn]
     assert all(owner == tool for owner, _ in layout.drawn)
     assert set(names) <= operator_props and all(prefix + n in tool.bl_rna.properties for n in names)
-    expected = {"HEMISPHERE": set(), "VOLUME": {"volume"}, "ANGLE": {"contact_angle"},
+    expected = {"HEMISPHERE": {"base_radius"}, "VOLUME": {"base_radius", "volume"},
+                "ANGLE": {"base_radius", "contact_angle"}, "VOLUME_ANGLE": {"volume", "contact_angle"},
                 "RANDOM": {"amplitude", "count", "seed"}, "BUMP": {"amplitude", "width"},
                 "SELECTED": {"amplitude"}, "MOVED": set()}[case]
-    base = {"shape", "grid", "degree", "size_by", "base_radius"} if create else {"kind"}
+    base = {"shape", "grid", "degree", "size_by"} if create else {"kind"}
     assert set(names) == base | expected
