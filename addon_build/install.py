@@ -56,9 +56,13 @@ def module_name(zip_path: Path) -> str:
 
 def install_here(zip_path: Path) -> str:
     """Install and enable ``zip_path`` in the running Blender's profile; return the module name."""
-    import bpy
-    import addon_utils
     kind = zip_kind(zip_path)
+    try:
+        import bpy
+        import addon_utils
+    except ImportError:
+        raise InstallError(f"install: this Python ({sys.executable}) has no bpy: pip install bpy==5.0.1, or run "
+                           "the tool inside Blender: blender -b -P addon_build/install.py -- ZIP") from None
     if kind == "extension":
         if bpy.app.version < (4, 2, 0):
             raise InstallError(f"install: Blender {bpy.app.version_string} predates extensions (4.2); "

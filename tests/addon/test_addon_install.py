@@ -196,3 +196,40 @@ def test_panel_and_redo_panel_draw_the_options_that_apply(addon, bpy, case):
                 "SELECTED": {"amplitude"}, "MOVED": set()}[case]
     base = {"shape", "grid", "degree", "size_by"} if create else {"kind"}
     assert set(names) == base | expected
+
+
+def test_the_install_tool_takes_the_legacy_zip_as_a_legacy_addon(tmp_path):
+    """`python -m addon_build.install LEGACY_ZIP PROFILE` under the bpy module: the add-on lands in the
+    profile's add-ons folder, is saved as enabled, and a fresh process enables and uses it."""
+    legacy = ROOT / "dist" / f"droplet-legacy-{VERSION}.zip"
+    profile = tmp_path / "legacy_profile"
+    proc = subprocess.run([sys.executable, "-m", "addon_build.install", str(legacy), str(profile)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "as droplet" in proc.stdout
+    assert (profile / "scripts" / "addons" / "droplet" / "droplet_addon" / "panel.py").exists()
+    assert (profile / "config" / "userpref.blend").exists()
+    code = (
+        "import sys; sys.path.insert(0, %r)\n"
+        "from pathlib import Path\n"
+        "from addon_build.install import enable\n"
+        "module = enable(Path(%r), 'droplet')\n"
+        "import bpy, addon_utils\n"
+        "bpy.ops.wm.read_homefile(use_empty=True)\n"
+        "assert bpy.ops.droplet.create(grid=8) == {'FINISHED'}\n"
+        "print('MODULE', module.__name__, module.__file__)\n"
+    ) % (str(ROOT), str(profile))
+    lines = _fresh_process(code, ("MODULE",))
+    name, where = lines["MODULE"].split(" ", 1)
+    assert name == "droplet" and where.startswith(str(profile / "scripts" / "addons" / "droplet"))
+
+
+def test_the_install_tool_refuses_a_zip_that_is_not_ours_in_one_line(tmp_path):
+    other = tmp_path / "other.zip"
+    with zipfile.ZipFile(other, "w") as zf:
+        zf.writestr("something/__init__.py", "")
+    proc = subprocess.run([sys.executable, "-m", "addon_build.install", str(other), str(tmp_path / "p")], cwd=ROOT,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert proc.stderr.strip().splitlines()[-1].startswith(
+        f"addon_build.install: error: {other} is neither a droplet extension zip")

@@ -31,22 +31,8 @@ def blender_version() -> tuple[int, int]:
     return int(major), int(minor)
 
 
-INSTALL = """
-import bpy, sys, addon_utils
-zip_path = sys.argv[sys.argv.index("--") + 1]
-if bpy.app.version >= (4, 2, 0):
-    bpy.ops.extensions.package_install_files(filepath=zip_path, repo="user_default", enable_on_install=True)
-    module = "bl_ext.user_default.droplet"
-else:
-    bpy.ops.preferences.addon_install(filepath=zip_path, overwrite=True)
-    module = "droplet"
-    bpy.ops.preferences.addon_enable(module=module)
-prefs = bpy.context.preferences
-assert module in prefs.addons, f"{module} not enabled"
-prefs.view.show_splash = False
-bpy.ops.wm.save_userpref()
-print("INSTALLED", module)
-"""
+# the README's recipe for a Blender binary (the splash is turned off first: the install saves the prefs)
+NO_SPLASH = "import bpy; bpy.context.preferences.view.show_splash = False"
 
 
 @pytest.fixture(scope="module")
@@ -70,10 +56,11 @@ def gui_run(tmp_path_factory):
     stale = stale_message(zip_path, folder="" if major_minor >= (4, 2) else "droplet")
     if stale:
         raise RuntimeError(stale)
-    install = subprocess.run(["blender", "-b", "--factory-startup", "--python-expr", INSTALL, "--",
-                              str(zip_path)],
+    install = subprocess.run(["blender", "-b", "--factory-startup", "--python-expr", NO_SPLASH,
+                              "-P", str(ROOT / "addon_build" / "install.py"), "--", str(zip_path)],
                              env=env, capture_output=True, text=True, timeout=300)
-    installed = re.search(r"^INSTALLED (\S+)$", install.stdout, re.MULTILINE)
+    assert install.returncode == 0, install.stdout + install.stderr
+    installed = re.search(r"^installed \S+ into \S+ as (\S+)$", install.stdout, re.MULTILINE)
     assert installed, install.stdout + install.stderr
     env["DROPLET_GUI_MODULE"] = installed.group(1)  # the driver finds the add-on's modules by it
     log_path = work / "blender.log"
