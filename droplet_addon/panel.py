@@ -25,10 +25,10 @@ from .properties import create_properties, draw_create_options, draw_perturb_opt
 
 
 ORDER = {"create": 10, "perturb": 20, "physics": 30, "run": 40, "display": 50, "export": 60}
-_CHAR_PX = 6.5  # average width of a character of the interface font at scale 1 (for wrapping)
+_CHAR_PX = 7.0  # average width of a character of the interface font at scale 1 (for wrapping; generous)
 
 
-def wrapped_label(layout, context, text: str, icon: str = "NONE", indent_px: int = 40) -> None:
+def wrapped_label(layout, context, text: str, icon: str = "NONE", indent_px: int = 70) -> None:
     """``text`` as labels wrapped to the region's width (the first line carries the icon)."""
     region = getattr(context, "region", None)
     scale = context.preferences.system.ui_scale if getattr(context, "preferences", None) else 1.0

@@ -2,9 +2,16 @@
 
     xvfb-run -a -s "-screen 0 1500x1400x24" blender --python docs/images/make_panel_screenshot.py -- OUT.png
 
-with the add-on installed and enabled in the profile (see tests/gui/test_gui_window.py for how).
+with the add-on installed and enabled in the profile, e.g. into a fresh one (Debian's Blender 3.4
+takes the legacy zip)::
+
+    BLENDER_USER_RESOURCES=DIR blender -b --factory-startup \
+        --python-expr "import bpy; bpy.context.preferences.view.show_splash = False" \
+        -P addon_build/install.py -- dist/droplet-legacy-VERSION.zip
+
 The tab is brought up as a user would: Ctrl+wheel over the sidebar (xdotool). Crop and shrink the
 result before committing it:  convert OUT.png -crop 1000x1190+240+50 -resize 62% panel.png
+(or with Pillow: ``Image.open(OUT).crop((240, 50, 1240, 1240)).resize((620, 738))``).
 """
 import subprocess
 import sys
