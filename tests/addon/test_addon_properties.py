@@ -45,3 +45,26 @@ def test_solver_option_has_tooltip_unit_and_range(bpy, owner, name):
         assert (prop.subtype, prop.unit) == unit
     elif unit is not None:
         assert unit in prop.description
+
+
+def test_the_panels_tolerance_field_is_the_tolerance_as_a_power_of_ten(bpy):
+    """A float field shows at most 6 decimals (1e-7 read "0.00"): the panel edits log10(tolerance)."""
+    assert bpy.ops.droplet.create(grid=8) == {"FINISHED"}
+    s = bpy.context.active_object.droplet
+    assert s.tolerance == pytest.approx(1e-7, rel=1e-6) and s.tolerance_log10 == pytest.approx(-7.0, abs=1e-6)
+    s.tolerance_log10 = -9.5
+    assert s.tolerance == pytest.approx(10 ** -9.5, rel=1e-6)
+    prop = s.bl_rna.properties["tolerance_log10"]
+    assert (prop.soft_min, prop.soft_max) == (pytest.approx(-14.0), pytest.approx(-1.0))
+    assert bpy.ops.droplet.relax() == {"FINISHED"} and "tol 3e-10" in s.message
+
+
+def test_every_angle_on_the_blender_side_is_an_angle_property(bpy):
+    """Radians with subtype ANGLE (the UI shows degrees), statistics included."""
+    settings = rna_of(bpy, "Object.droplet")
+    tool = bpy.types.Scene.bl_rna.properties["droplet_tool"].fixed_type
+    create = bpy.ops.droplet.create.get_rna_type()
+    for rna in (settings, tool, create, *(rna_of(bpy, o) for o in OWNERS[1:])):
+        for prop in rna.properties:
+            if "angle" in prop.identifier:
+                assert (prop.type, prop.subtype, prop.unit) == ("FLOAT", "ANGLE", "ROTATION"), prop.identifier
