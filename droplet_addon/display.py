@@ -11,18 +11,23 @@ import bpy
 from . import engine_link, mesh_io, store
 
 
-def show(obj, drop) -> None:
-    """Write ``drop`` to the droplet's surface mesh and its control grid (if it still exists)."""
+def show(obj, drop) -> float:
+    """Write ``drop`` to the droplet's surface mesh and its control grid (if it still exists);
+    return the mesh's highest z (the live apex height of a running relaxation: the exact one comes
+    from the engine's diagnostics when the run ends)."""
     eng = engine_link.droplet()
-    mesh_io.write_surface(obj, store.tessellator(obj, drop).update(drop))
+    surface = store.tessellator(obj, drop).update(drop)
+    mesh_io.write_surface(obj, surface)
+    top = float(surface.vertices[:, 2].max())
     cage = store.cage_of(obj)
     if cage is None:
-        return
+        return top
     vertices = eng.control_grid_vertices(drop)  # every tick: the vertices move, the edges stay
     if len(cage.data.vertices) == len(vertices):
         mesh_io.write_cage(cage, vertices)
     else:  # vertices were added or deleted by hand: build the grid anew
         mesh_io.build_cage(cage.data, eng.control_grid(drop))
+    return top
 
 
 def use_attribute_colors(context) -> None:

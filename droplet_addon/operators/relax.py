@@ -109,7 +109,7 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
     def _show(self, drop) -> None:
         obj = self._object()
         if obj is not None and obj.mode == "OBJECT":
-            display.show(obj, drop)
+            obj.droplet.apex_height = display.show(obj, drop)
 
     def _restore(self, snap) -> None:
         obj = self._object()

@@ -113,7 +113,10 @@ def test_cap_by_volume_and_contact_angle_takes_the_base_radius_that_follows(bpy,
     R = (3.0 / (math.pi * (1 - math.cos(t)) ** 2 * (2 + math.cos(t)))) ** (1 / 3)
     v = vertices(obj)
     base = v[np.abs(v[:, 2]) < 1e-9]
-    np.testing.assert_allclose(np.hypot(base[:, 0], base[:, 1]), R * math.sin(t), rtol=1e-6)
+    # mesh vertices between the data points lie on a 24-point spline circle: 1.2e-5 off the circle
+    np.testing.assert_allclose(np.hypot(base[:, 0], base[:, 1]), R * math.sin(t), rtol=3e-5)
+    data = np.asarray(json.loads(obj.droplet.state)["points"])[-1]   # the contact-line data points: exact
+    np.testing.assert_allclose(np.hypot(data[:, 0], data[:, 1]), R * math.sin(t), rtol=1e-12)
     assert v[:, 2].max() == pytest.approx(R * (1 - math.cos(t)), rel=1e-5)
     assert json.loads(obj.droplet.state)["physics"]["volume"] == pytest.approx(1.0, rel=1e-12)
     assert obj.droplet.contact_angle == pytest.approx(t, abs=1e-3)
