@@ -48,7 +48,8 @@ def arguments(argv: list[str]) -> argparse.Namespace:
         epilog="Defaults are those of `python -m engine relax` where it has the option, except: the contact "
                "line (the CLI has no default), the size (the CLI needs --volume; here a unit hemisphere) "
                "and the perturbation (the CLI starts unperturbed; here a bump, to have something to relax). "
-               "`make demo` adds --gravity 3.")
+               "`make demo` adds --gravity 3. Exit status as the CLI's: 0 converged, 2 bad input, 3 stopped "
+               "without converging (the files are still written).")
     p.add_argument("--out", type=Path, default=Path("out"), help="output folder")
     p.add_argument("--shape", choices=("cap", "dome"), default="cap",
                    help="spherical cap on a polar grid, or the report's quartic dome")
@@ -294,7 +295,7 @@ def main() -> int:
     for label, path in (("scene", blend), ("picture", png), ("summary", out / "summary.json"),
                         ("history", history)):
         print(f"  {label:8s} {path}")
-    return 0
+    return 0 if obj.droplet.converged else 3  # as the command line: 3 = ran, did not converge
 
 
 if __name__ == "__main__":

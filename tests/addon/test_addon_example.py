@@ -135,6 +135,13 @@ def test_bad_arguments_give_one_line_and_exit_2(profile, tmp_path, args, message
     assert message in one_error_line(run_example(profile, "--out", tmp_path, *args))
 
 
+def test_a_run_that_stops_before_converging_exits_3_with_its_files(profile, tmp_path):
+    proc = run_example(profile, "--out", tmp_path, "--grid", "10", "--max-steps", "2", "--resolution", "32", "24")
+    assert proc.returncode == 3, proc.stdout[-2000:] + proc.stderr[-2000:]
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert not summary["converged"] and summary["steps"] == 2 and "max_steps" in summary["message"]
+
+
 def test_an_unwritable_out_folder_gives_one_line(profile, tmp_path):
     blocker = tmp_path / "a-file"
     blocker.write_text("not a folder")

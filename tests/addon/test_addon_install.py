@@ -214,14 +214,24 @@ def test_the_install_tool_takes_the_legacy_zip_as_a_legacy_addon(tmp_path):
         "from pathlib import Path\n"
         "from addon_build.install import enable\n"
         "module = enable(Path(%r), 'droplet')\n"
-        "import bpy, addon_utils\n"
+        "import bpy, importlib.util\n"
+        "print('SCIPY', importlib.util.find_spec('scipy') is not None)\n"
         "bpy.ops.wm.read_homefile(use_empty=True)\n"
-        "assert bpy.ops.droplet.create(grid=8) == {'FINISHED'}\n"
+        "try:\n"
+        "    print('CREATE', bpy.ops.droplet.create(grid=8))\n"
+        "except RuntimeError as exc:\n"
+        "    print('CREATE', str(exc).splitlines()[-1])\n"
         "print('MODULE', module.__name__, module.__file__)\n"
     ) % (str(ROOT), str(profile))
-    lines = _fresh_process(code, ("MODULE",))
+    lines = _fresh_process(code, ("MODULE", "SCIPY", "CREATE"))
     name, where = lines["MODULE"].split(" ", 1)
     assert name == "droplet" and where.startswith(str(profile / "scripts" / "addons" / "droplet"))
+    # the legacy zip bundles no scipy: with this Python's own (the bpy 5.0 venv) it works, without it
+    # (the bpy 5.2 venv) the add-on still loads and says what to install
+    if lines["SCIPY"] == "True":
+        assert lines["CREATE"] == "{'FINISHED'}"
+    else:
+        assert lines["CREATE"].startswith("Error: Droplet needs scipy") and "pip', 'install', 'scipy'" in lines["CREATE"]
 
 
 def test_the_install_tool_refuses_a_zip_that_is_not_ours_in_one_line(tmp_path):
