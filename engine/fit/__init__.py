@@ -1,0 +1,43 @@
+"""Point-cloud reconstruction: a measured scan of a sessile drop into an ordinary polar Droplet.
+
+A scan (laser, structured light, confocal, multi-view, a Blender mesh's vertices) holds noisy points
+of the drop and of the substrate around it. The fit finds the substrate plane, segments the drop,
+estimates the noise, fits a sphere as the first guess, then fits the engine's own polar layout
+(collapsed apex, periodic azimuth, contact-line row on z = 0) by penalised least squares with
+Huber weights and foot-point parameter correction, the smoothing chosen by the discrepancy
+principle. Numbers come from the fitted NURBS by exact quadrature (engine.droplet.diagnostics).
+
+Public API (a contract: the Blender operator ``droplet.fit`` and the CLI ``python -m engine fit``
+use it)::
+
+    from engine.fit import read_scan, fit_droplet, Fitter, FitResult, ScanError, FitCancelled
+
+    pts = read_scan("drop.ply")                    # (N, 3) float array; format=None guesses from the
+                                                   # suffix: "ply" | "xyz" | "csv" | "npy"
+    res = fit_droplet(pts, substrate="auto",       # or (normal (3,), d): the plane normal . x + d = 0
+                      grid=16, degree=3,           # rows = columns of the polar data grid
+                      smoothing="auto",            # or a float >= 0 (the penalty weight, see below)
+                      progress=None)               # callback(fraction in [0, 1], stage: str) -> bool | None;
+                                                   # returning False cancels (raises FitCancelled)
+    res.droplet        # an ordinary polar Droplet in the SUBSTRATE frame (z up from the plane):
+                       # relax, perturb, serialise it like any other
+    res.summary()      # dict with the CLI's JSON keys (volume, base_area, apex_height,
+                       # contact_angle_deg {mean,min,max}, base_radius {...}, mean_curvature {mean,cv},
+                       # residual_rms, residual_max, noise_sigma, n_points, n_outliers,
+                       # substrate {normal, point}, smoothing, contact_angle_error_deg, wall_s, ...)
+    res.residuals      # (n_inliers,) signed orthogonal distances of the inliers (scan units)
+    res.inliers        # (N,) bool mask over the input points: drop points used by the fit
+    res.drop_mask      # (N,) bool: points segmented as the drop (inliers and outliers among them)
+    res.distances      # (N,) float: every input point's distance to the fitted surface
+                       # (NaN for substrate points), for colouring a scan
+    res.transform      # Frame: .to_substrate(points) / .to_scan(points), .rotation (3, 3), .origin (3,)
+    res.equilibrium    # None, or after res.relax(): dict (distance rms/max, pressure, G, Bond, ...)
+
+    fitter = Fitter(pts, **same_options)           # the stepper for hosts (Blender's modal timer):
+    while not fitter.done:                         #   each step() does one stage or one iteration,
+        fitter.step()                              #   a fraction of a second for 100 000 points
+        show(fitter.progress, fitter.stage)
+    res = fitter.result
+
+Bad input raises ``ScanError`` (a ValueError) with one line saying what is wrong and what to pass.
+"""
