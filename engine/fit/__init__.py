@@ -41,3 +41,10 @@ use it)::
 
 Bad input raises ``ScanError`` (a ValueError) with one line saying what is wrong and what to pass.
 """
+from .errors import FitCancelled, ScanError
+from .fitter import Fitter, fit_droplet
+from .plane import Frame
+from .reading import FORMATS, read_scan
+from .result import FitResult
+
+__all__ = ["FitCancelled", "ScanError", "Fitter", "fit_droplet", "Frame", "FORMATS", "read_scan", "FitResult"]

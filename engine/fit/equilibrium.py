@@ -1,0 +1,59 @@
+"""Is the measured drop at rest? Young-Laplace regression and the distance to its equilibrium.
+
+At equilibrium 2H + G z = p everywhere on the free surface (H mean curvature, outward normal,
+G = rho g / gamma, p the pressure jump over gamma). A weighted least-squares line 2H = p - G z over
+the fitted surface (area weights) gives the measured drop's pressure and G, hence its Bond number
+Bo = G R^2 (R the mean base radius), without assuming symmetry. ``relax_and_compare`` relaxes the
+fitted droplet with its contact line pinned where it was measured (same volume, the regressed G)
+and measures how far the measured surface lies from the equilibrium one.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..droplet.model import GRAVITY_RANGE, YOUNG_ANGLE_RANGE
+from ..droplet.solvers import make_solver
+from .footpoint import project
+
+
+def laplace_regression(surface, base_radius: float, samples: int = 48) -> dict:
+    """{pressure, gravity_G, bond_number}: 2H = p - G z fitted by area-weighted least squares."""
+    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
+    u = u0 + (u1 - u0) * (np.arange(samples) + 0.5) / samples
+    v = v0 + (v1 - v0) * (np.arange(2 * samples) + 0.5) / (2 * samples)
+    d = surface.derivatives_grid(u, v, 1)
+    dA = np.linalg.norm(np.cross(d[..., 1, 0, :], d[..., 0, 1, :]), axis=-1)
+    H = surface.curvature_grid(u, v).mean
+    z = d[..., 0, 0, 2]
+    ok = np.isfinite(H) & (dA > 0)
+    w, H, z = dA[ok], H[ok], z[ok]
+    X = np.column_stack([np.ones_like(z), -z]) * np.sqrt(w)[:, None]
+    p, G = np.linalg.lstsq(X, 2 * H * np.sqrt(w), rcond=None)[0]
+    return {"pressure": float(p), "gravity_G": float(G), "bond_number": float(G * base_radius ** 2)}
+
+
+def surface_distance(measured, target, samples: int = 40) -> dict:
+    """Distances from a grid of points of ``measured`` to ``target`` (same layout, so the same (u, v)
+    is a good start): {rms, max, map (samples, 2 samples)} in the scan's units."""
+    (u0, u1), (v0, v1) = measured.domain_u, measured.domain_v
+    u = np.linspace(u0, u1, samples)
+    v = v0 + (v1 - v0) * np.arange(2 * samples) / (2 * samples)
+    uu, vv = np.meshgrid(u, v, indexing="ij")
+    pts = measured.evaluate_grid(u, v).reshape(-1, 3)
+    _, _, d = project(target, pts, uu.ravel(), vv.ravel(), iterations=6)
+    dmap = d.reshape(uu.shape)
+    return {"rms": float(np.sqrt(np.mean(d * d))), "max": float(np.abs(d).max()), "map": dmap}
+
+
+def relax_and_compare(droplet, regression: dict, mean_angle: float, **solver_options) -> dict:
+    """Relax ``droplet`` pinned at its measured line (its volume, the regressed G clipped to the
+    engine's range) and compare: {distance_rms, distance_max, map, gravity_G, converged, steps, message,
+    equilibrium (the relaxed Droplet)}."""
+    G = float(np.clip(regression["gravity_G"], *GRAVITY_RANGE))
+    theta = float(np.clip(mean_angle, *YOUNG_ANGLE_RANGE))
+    start = droplet.with_physics(contact_line="pinned", gravity=G, young_angle=theta)
+    solver = make_solver(start, **solver_options).run()
+    dist = surface_distance(droplet.surface, solver.state.surface)
+    return {"distance_rms": dist["rms"], "distance_max": dist["max"], "map": dist["map"], "gravity_G": G,
+            "converged": bool(solver.converged), "steps": int(solver.steps), "message": solver.message,
+            "state": solver.state}
