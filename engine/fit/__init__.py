@@ -15,7 +15,7 @@ use it)::
     pts = read_scan("drop.ply")                    # (N, 3) float array; format=None guesses from the
                                                    # suffix: "ply" | "xyz" | "csv" | "npy"
     res = fit_droplet(pts, substrate="auto",       # or (normal (3,), d): the plane normal . x + d = 0
-                      grid=16, degree=3,           # rows = columns of the polar data grid
+                      grid=20, degree=3,           # rows = columns of the polar data grid
                       smoothing="auto",            # or a float >= 0 (the penalty weight, see below)
                       progress=None)               # callback(fraction in [0, 1], stage: str) -> bool | None;
                                                    # returning False cancels (raises FitCancelled)

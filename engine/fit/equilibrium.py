@@ -40,7 +40,7 @@ def surface_distance(measured, target, samples: int = 40) -> dict:
     v = v0 + (v1 - v0) * np.arange(2 * samples) / (2 * samples)
     uu, vv = np.meshgrid(u, v, indexing="ij")
     pts = measured.evaluate_grid(u, v).reshape(-1, 3)
-    _, _, d = project(target, pts, uu.ravel(), vv.ravel(), iterations=6)
+    _, _, d, _ = project(target, pts, uu.ravel(), vv.ravel(), iterations=6)
     dmap = d.reshape(uu.shape)
     return {"rms": float(np.sqrt(np.mean(d * d))), "max": float(np.abs(d).max()), "map": dmap}
 

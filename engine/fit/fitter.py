@@ -25,15 +25,17 @@ from .penalised import S_RANGE, PenalisedSystem, constraint_maps, design_matrix,
 from .plane import frame_from_plane, orient, parse_substrate, ransac_plane
 from .reading import check_points
 from .result import FitResult
-from .segmentation import largest_cluster, two_surface
+from .segmentation import largest_cluster
 from .sphere import fit_sphere
 
 GRID_RANGE = (6, 64)
 DEGREE_RANGE = (2, 5)
-ITERATIONS = 7
+ITERATIONS = 6
 HUBER = 2.0  # Huber threshold in noise sigmas
 BAND = 4.0  # a drop point lies within BAND sigmas of the surface
+FOOT = 2.0  # points whose foot point is lower than FOOT sigmas are left out (the ambiguous corner)
 SENSITIVITY = (0.3, 3.0)
+CLUSTERING = 0.0  # rows evenly spaced: clustered rows make the last spans short and their control rows noisy
 
 
 def _check_options(grid, degree, smoothing, substrate):
@@ -54,11 +56,23 @@ def _check_options(grid, degree, smoothing, substrate):
         parse_substrate(substrate)
 
 
+def _near_drop(d, z, normals, sigma) -> np.ndarray:
+    """Which points near the plane belong to the drop: those whose FOOT POINT on the surface lies
+    more than FOOT sigmas above the plane (and, under an overhang, nearer the surface than the
+    plane). Selecting on the foot point's height, not the point's own, keeps a drop point whichever
+    way the noise moved it: a cut on the measured height (or |d| <= |z|) keeps the outward-moved
+    ones only and pushes the line out (-0.5 degree at 45 degrees, sigma = 0.01). Substrate points
+    beyond the line have their nearest point on the line (height 0) and never qualify, so the
+    surface cannot grow a foot along the substrate to reach them."""
+    foot = z - d * normals[:, 2]
+    return (foot > FOOT * sigma) & ((normals[:, 2] >= 0) | (np.abs(d) <= np.abs(z)))
+
+
 class Fitter:
     """Stepper of one fit. ``step()`` runs the next stage; ``done``, ``progress`` in [0, 1],
     ``stage`` (what runs next), ``result`` (a FitResult once done)."""
 
-    def __init__(self, points, substrate="auto", grid: int = 16, degree: int = 3, smoothing="auto",
+    def __init__(self, points, substrate="auto", grid: int = 20, degree: int = 3, smoothing="auto",
                  iterations: int = ITERATIONS, progress: Callable[[float, str], bool | None] | None = None):
         _check_options(grid, degree, smoothing, substrate)
         self.scan = check_points(points)
@@ -125,11 +139,12 @@ class Fitter:
         d0 = sphere.distance(X)
         spread = 1.4826 * np.median(np.abs(d0[seed] - np.median(d0[seed])))
         band = max(BAND * sigma, 3.0 * spread)
-        candidates = seed | (two_surface(d0, z, sigma, band / sigma) & (z > -BAND * sigma_s))
+        # every point near the sphere is a candidate; each iteration decides which the drop keeps
+        candidates = seed | ((np.abs(d0) < band) & (z > -BAND * max(sigma, sigma_s)))
         # 3. the layout: data grid parameters of the droplet, its lofting, the sphere's net
         m = n = self.options["grid"]
         p = self.options["degree"]
-        s_rows, phi = polar_angles(m, n, DEFAULT_CLUSTERING)
+        s_rows, phi = polar_angles(m, n, CLUSTERING)
         lofter = Lofter(s_rows, phi / (2 * np.pi), p, p, periodic_v=True)
         ref = lofter.control_points(reference_grid(sphere, line, s_rows, phi / (2 * np.pi)))
         maps, Dmat = constraint_maps(m, n), second_differences(m, n)
@@ -142,14 +157,16 @@ class Fitter:
         yield 0.35, "least squares"
         for it in range(self.iterations):
             system = PenalisedSystem(design_matrix(lofter, u, v), weights, X[idx], ref, (m, n), maps, Dmat)
-            s = system.discrepancy(sigma) if fixed is None else fixed
-            P = system.solve(s)
+            if fixed is None:
+                s, P = system.discrepancy(sigma, None if it == 0 else s)
+            else:
+                s, P = fixed, system.solve(fixed)
             surface = lofter.surface(P)
-            u, v, d = project(surface, X[idx], u, v)
-            # robust weights and the drop's membership from the new surface (two-surface rule)
+            u, v, d, normals = project(surface, X[idx], u, v)
+            # robust weights and the drop's membership from the new surface
             mad = 1.4826 * np.median(np.abs(d[weights > 0])) if np.any(weights > 0) else sigma
             band = max(BAND * sigma, min(band, BAND * mad))
-            keep = (np.abs(d) < band) & (seed[idx] | (np.abs(d) <= np.abs(z[idx])))
+            keep = (np.abs(d) < band) & (seed[idx] | _near_drop(d, z[idx], normals, sigma))
             weights = np.where(keep, np.minimum(1.0, HUBER * sigma / np.maximum(np.abs(d), 1e-300)), 0.0)
             yield 0.35 + 0.55 * (it + 1) / self.iterations, f"least squares {it + 1}/{self.iterations}"
         # 4. outputs
@@ -174,7 +191,7 @@ class Fitter:
         def droplet_of(net) -> Droplet:
             surf = lofter.surface(net)
             grid = surf.evaluate_grid(*lofter.sites)
-            drop = Droplet(grid, "polar", p, Physics(volume=1.0), lofter=lofter, clustering=DEFAULT_CLUSTERING,
+            drop = Droplet(grid, "polar", p, Physics(volume=1.0), lofter=lofter, clustering=CLUSTERING,
                            control_points=net)
             diag = diagnose(drop)
             if not np.isfinite(diag.volume) or diag.volume <= 0:
@@ -200,7 +217,7 @@ class Fitter:
             params=(u[inlier_local], v[inlier_local]))
 
 
-def fit_droplet(points, substrate="auto", grid: int = 16, degree: int = 3, smoothing="auto",
+def fit_droplet(points, substrate="auto", grid: int = 20, degree: int = 3, smoothing="auto",
                 progress: Callable[[float, str], bool | None] | None = None, **options) -> FitResult:
     """Fit a scan (N, 3) into a polar Droplet; see the package docstring for the options."""
     return Fitter(points, substrate, grid, degree, smoothing, progress=progress, **options).run()

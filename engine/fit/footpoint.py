@@ -19,7 +19,8 @@ def _dot(a, b):
 
 
 def project(surface, points: np.ndarray, u: np.ndarray, v: np.ndarray, iterations: int = 3):
-    """Improved (u, v) and the signed orthogonal distances (positive outside, along Su x Sv)."""
+    """Improved (u, v), the signed orthogonal distances (positive outside, along Su x Sv) and the
+    unit normals (N, 3) at the foot points."""
     ev = ScatteredEvaluator(surface)
     lo_u, hi_u = surface.domain_u
     lo_v, hi_v = surface.domain_v
@@ -57,4 +58,5 @@ def project(surface, points: np.ndarray, u: np.ndarray, v: np.ndarray, iteration
     norm = np.linalg.norm(normal, axis=1)
     sign = np.sign(_dot(-r, normal))
     sign[norm == 0] = 1.0
-    return u, v, np.sqrt(dist2) * np.where(sign == 0, 1.0, sign)
+    unit = normal / np.where(norm > 0, norm, 1.0)[:, None]
+    return u, v, np.sqrt(dist2) * np.where(sign == 0, 1.0, sign), unit

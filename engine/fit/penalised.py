@@ -125,17 +125,28 @@ class PenalisedSystem:
         r = self.A @ P.reshape(-1, 3) - self.X
         return float(np.sqrt(np.sum(self.w * np.sum(r * r, axis=1)) / np.sum(self.w)))
 
-    def discrepancy(self, sigma: float, iterations: int = 18) -> float:
-        """The largest s in S_RANGE whose residual rms is <= sigma (bisection in log s)."""
+    def discrepancy(self, sigma: float, guess: float | None = None, iterations: int = 14) -> tuple[float, np.ndarray]:
+        """(s, net): the largest s in S_RANGE whose residual rms is <= sigma (bisection in log s),
+        searched within a factor 30 of ``guess`` first when one is given (the previous iteration's)."""
+        cache = {}
+
+        def fits(log_s: float) -> bool:
+            cache[log_s] = P = self.solve(float(np.exp(log_s)))
+            return self.residual_rms(P) <= sigma
         lo, hi = np.log(S_RANGE[0]), np.log(S_RANGE[1])
-        if self.residual_rms(self.solve(np.exp(lo))) >= sigma:
-            return float(np.exp(lo))
-        if self.residual_rms(self.solve(np.exp(hi))) <= sigma:
-            return float(np.exp(hi))
+        if guess is not None:
+            g = float(np.clip(np.log(guess), lo, hi))
+            a, b = max(lo, g - np.log(30.0)), min(hi, g + np.log(30.0))
+            if (a == lo or fits(a)) and (b == hi or not fits(b)):
+                lo, hi, iterations = a, b, 7
+        if not fits(lo):
+            return float(np.exp(lo)), cache[lo]
+        if fits(hi):
+            return float(np.exp(hi)), cache[hi]
         for _ in range(iterations):
             mid = 0.5 * (lo + hi)
-            if self.residual_rms(self.solve(np.exp(mid))) <= sigma:
+            if fits(mid):
                 lo = mid
             else:
                 hi = mid
-        return float(np.exp(lo))
+        return float(np.exp(lo)), cache[lo]
