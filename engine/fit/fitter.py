@@ -33,6 +33,7 @@ DEGREE_RANGE = (2, 5)
 ITERATIONS = 6
 HUBER = 2.0  # Huber threshold in noise sigmas
 BAND = 4.0  # a drop point lies within BAND sigmas of the surface
+TARGET = 1.0  # the discrepancy principle: residual rms = TARGET x noise sigma
 FOOT = 2.0  # points whose foot point is lower than FOOT sigmas are left out (the ambiguous corner)
 SENSITIVITY = (0.3, 3.0)
 CLUSTERING = 0.0  # rows evenly spaced: clustered rows make the last spans short and their control rows noisy
@@ -158,7 +159,7 @@ class Fitter:
         for it in range(self.iterations):
             system = PenalisedSystem(design_matrix(lofter, u, v), weights, X[idx], ref, (m, n), maps, Dmat)
             if fixed is None:
-                s, P = system.discrepancy(sigma, None if it == 0 else s)
+                s, P = system.discrepancy(TARGET * sigma, None if it == 0 else s)
             else:
                 s, P = fixed, system.solve(fixed)
             surface = lofter.surface(P)

@@ -26,6 +26,7 @@ from scipy.sparse.linalg import splu
 from ..nurbs.scattered import basis_derivatives, spans
 
 S_RANGE = (1e-9, 1e3)
+RING_WEIGHT = 1.0
 
 
 def design_matrix(lofter, u: np.ndarray, v: np.ndarray) -> sp.csr_matrix:
@@ -74,13 +75,19 @@ def second_differences(m: int, n: int) -> sp.csr_matrix:
     if n % 2 == 0:  # through the apex: opposite meridians form one smooth curve
         j = np.arange(n // 2)
         triples.append(np.stack([idx[1, j], idx[0, j], idx[1, j + n // 2]], axis=1))
-    for i in range(1, m):  # rings (periodic)
-        j = np.arange(n)
-        triples.append(np.stack([idx[i, j - 1], idx[i, j], idx[i, (j + 1) % n]], axis=1))
     t = np.concatenate(triples)
     rows = np.repeat(np.arange(t.shape[0]), 3)
     vals = np.tile([1.0, -2.0, 1.0], t.shape[0])
-    return sp.csr_matrix((vals, (rows, t.ravel())), shape=(t.shape[0], m * n))
+    meridians = sp.csr_matrix((vals, (rows, t.ravel())), shape=(t.shape[0], m * n))
+    # rings (periodic): third differences, which leave the low azimuthal modes of a drop that is
+    # not round (an ellipse's cos 2 phi is damped 300 times less than the noise's highest mode)
+    j = np.arange(n)
+    quads = np.concatenate([np.stack([idx[i, j - 1], idx[i, j], idx[i, (j + 1) % n], idx[i, (j + 2) % n]], axis=1)
+                            for i in range(1, m)])
+    rows = np.repeat(np.arange(quads.shape[0]), 4)
+    vals = np.tile([-1.0, 3.0, -3.0, 1.0], quads.shape[0])
+    rings = sp.csr_matrix((vals, (rows, quads.ravel())), shape=(quads.shape[0], m * n))
+    return sp.vstack([meridians, RING_WEIGHT * rings]).tocsr()
 
 
 class PenalisedSystem:
