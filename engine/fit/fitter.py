@@ -69,6 +69,18 @@ def _near_drop(d, z, normals, sigma) -> np.ndarray:
     return (foot > FOOT * sigma) & ((normals[:, 2] >= 0) | (np.abs(d) <= np.abs(z)))
 
 
+def _surrounds(plane_pts: np.ndarray, drop_pts: np.ndarray, sectors: int = 12) -> bool:
+    """Whether points of the plane lie around the drop: beyond its footprint's 90th percentile radius
+    in at least half of ``sectors`` azimuth sectors about its centre (substrate frame). A plane that
+    only cuts or touches a cloud of a drop alone does not."""
+    centre = drop_pts[:, :2].mean(axis=0)
+    reach = np.quantile(np.linalg.norm(drop_pts[:, :2] - centre, axis=1), 0.9)
+    rel = plane_pts[:, :2] - centre
+    out = rel[np.linalg.norm(rel, axis=1) > reach]
+    covered = np.unique(np.floor(np.mod(np.arctan2(out[:, 1], out[:, 0]), 2 * np.pi) / (2 * np.pi) * sectors))
+    return covered.size >= sectors // 2
+
+
 class Fitter:
     """Stepper of one fit. ``step()`` runs the next stage; ``done``, ``progress`` in [0, 1],
     ``stage`` (what runs next), ``result`` (a FitResult once done)."""
@@ -124,8 +136,19 @@ class Fitter:
         z_scan = pts @ normal + offset
         foot = pts - z_scan[:, None] * normal
         provisional = frame_from_plane(normal, foot.mean(axis=0))
-        seed = largest_cluster(provisional.to_substrate(pts), z_scan, sigma_s)
+        auto = isinstance(self.options["substrate"], str)
+        no_plane = ScanError("no substrate plane found around the drop (the scan's largest plane does not "
+                             "surround it); pass the plane as --substrate NX,NY,NZ,D (substrate=(normal, d))")
+        try:
+            seed = largest_cluster(provisional.to_substrate(pts), z_scan, sigma_s)
+        except ScanError:
+            if auto and np.count_nonzero(np.abs(z_scan) < 3 * sigma_s) < 0.5 * N:
+                raise no_plane from None
+            raise
         centre = foot[seed].mean(axis=0)
+        if auto and not _surrounds(provisional.to_substrate(foot[np.abs(z_scan) < 3 * sigma_s]),
+                                   provisional.to_substrate(foot[seed])):
+            raise no_plane
         horiz = foot[seed] - centre
         _, _, vt = np.linalg.svd(horiz, full_matrices=False)
         axis = vt[0] * np.sign(np.sum(horiz @ vt[0] ** 3) or 1.0)  # sign fixed by the skew of the drop

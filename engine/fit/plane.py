@@ -117,7 +117,7 @@ def ransac_plane(points: np.ndarray, seed: int = 0) -> tuple[np.ndarray, float, 
         normal, offset = _refine(points, inliers)
         resid = points @ normal + offset
         mad = np.median(np.abs(resid[inliers] - np.median(resid[inliers])))
-        sigma = max(1.4826 * float(mad), 1e-12 * size)
+        sigma = min(sigma, max(1.4826 * float(mad), 1e-12 * size))  # the band only tightens
         inliers = np.abs(resid) < 3.0 * sigma
     if inliers.sum() < max(3, _MIN_SUBSTRATE_FRACTION * N):
         raise ScanError("no substrate plane found in the scan (fewer than 5 % of the points on one plane); "
