@@ -31,6 +31,7 @@ from .sphere import fit_sphere
 GRID_RANGE = (6, 64)
 DEGREE_RANGE = (2, 5)
 ITERATIONS = 6
+MAX_FIT_POINTS = 20000  # points the iterations use at most (a random subset of bigger clouds)
 HUBER = 2.0  # Huber threshold in noise sigmas
 BAND = 4.0  # a drop point lies within BAND sigmas of the surface
 TARGET = 1.0  # the discrepancy principle: residual rms = TARGET x noise sigma
@@ -172,10 +173,17 @@ class Fitter:
         lofter = Lofter(s_rows, phi / (2 * np.pi), p, p, periodic_v=True)
         ref = lofter.control_points(reference_grid(sphere, line, s_rows, phi / (2 * np.pi)))
         maps, Dmat = constraint_maps(m, n), second_differences(m, n)
-        idx = np.flatnonzero(candidates)
-        u, v = initial_parameters(X[idx], sphere, line)
+        every = np.flatnonzero(candidates)
         lo_v, hi_v = lofter.knots_v[p], lofter.knots_v[n + p]
-        v = lo_v + np.mod(v - lo_v, hi_v - lo_v)
+
+        def start(points):
+            u0, v0 = initial_parameters(points, sphere, line)
+            return u0, lo_v + np.mod(v0 - lo_v, hi_v - lo_v)
+        # a big cloud iterates on a random subset (its statistics are long converged); every point
+        # is projected onto the final surface for the residuals and the inliers
+        idx = every if every.size <= MAX_FIT_POINTS else np.sort(
+            np.random.default_rng(0).choice(every, MAX_FIT_POINTS, replace=False))
+        u, v = start(X[idx])
         weights = np.ones(idx.size)
         fixed = None if self.options["smoothing"] == "auto" else float(self.options["smoothing"])
         yield 0.35, "least squares"
@@ -194,6 +202,12 @@ class Fitter:
             weights = np.where(keep, np.minimum(1.0, HUBER * sigma / np.maximum(np.abs(d), 1e-300)), 0.0)
             yield 0.35 + 0.55 * (it + 1) / self.iterations, f"least squares {it + 1}/{self.iterations}"
         # 4. outputs
+        if idx.size < every.size:
+            idx = every
+            u, v = start(X[idx])
+            u, v, d, normals = project(surface, X[idx], u, v, iterations=4)
+            keep = (np.abs(d) < band) & (seed[idx] | _near_drop(d, z[idx], normals, sigma))
+            weights = keep.astype(float)
         inlier_local = weights > 0
         self.result = self._result(pts, frame, normal, lofter, system, s, P, idx, inlier_local, d, u, v,
                                    sigma, sphere, z)

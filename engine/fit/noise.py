@@ -18,9 +18,11 @@ _K = 20
 
 def local_noise(points: np.ndarray, k: int = _K, samples: int = 3000, seed: int = 0) -> float:
     """Robust noise sigma of ``points`` (M, 3) (M > k) along the local surface normal."""
+    rng = np.random.default_rng(seed)
+    if points.shape[0] > 30 * samples:  # neighbourhoods of a subset: the tree of a big cloud costs more
+        points = points[rng.choice(points.shape[0], 30 * samples, replace=False)]
     M = points.shape[0]
     k = min(k, M - 1)
-    rng = np.random.default_rng(seed)
     centres = points[rng.choice(M, min(M, samples), replace=False)]
     _, idx = cKDTree(points).query(centres, k)
     nb = points[idx]  # (S, k, 3)

@@ -12,8 +12,9 @@ w the robust (Huber) weights, D the second differences of the net along the meri
 the apex between opposite meridians) and along the rings, and P_ref the net of the fitted sphere:
 smoothing pulls towards the sphere, not towards a flat sheet, so it does not shrink a cap.
 lam = s tr(A'WA) / tr(D'D) makes the smoothing ``s`` dimensionless. The normal matrices are sparse
-products and the systems (about m n unknowns, ~50 non-zeros a row) stay sparse: SuperLU
-factors one in about a millisecond, for each s of the search (a dense Cholesky is as fast on one
+products and the systems (about m n unknowns, ~50 non-zeros a row, banded in the natural order of
+rows) stay sparse: SuperLU in the natural order factors one in a few milliseconds, for each s of the
+search (COLAMD's fill-reducing order was 2 times slower on these) (a dense Cholesky is as fast on one
 thread, but threaded BLAS on a shared machine made it 40 times slower). ``s`` is chosen by the discrepancy principle: the largest smoothing whose
 weighted rms residual does not exceed the noise sigma.
 """
@@ -123,7 +124,7 @@ class PenalisedSystem:
         for c, T in enumerate(self.T):
             key = 0 if c < 2 else 1
             if key not in factors:
-                factors[key] = splu((self.M[c] + lam * self.K[c]).tocsc())
+                factors[key] = splu((self.M[c] + lam * self.K[c]).tocsc(), permc_spec="NATURAL")
             q = factors[key].solve(self.rhs[c] + lam * self.prior[c])
             P[:, c] = T @ q
         return P.reshape(m, n, 3)
@@ -132,28 +133,45 @@ class PenalisedSystem:
         r = self.A @ P.reshape(-1, 3) - self.X
         return float(np.sqrt(np.sum(self.w * np.sum(r * r, axis=1)) / np.sum(self.w)))
 
-    def discrepancy(self, sigma: float, guess: float | None = None, iterations: int = 14) -> tuple[float, np.ndarray]:
-        """(s, net): the largest s in S_RANGE whose residual rms is <= sigma (bisection in log s),
-        searched within a factor 30 of ``guess`` first when one is given (the previous iteration's)."""
-        cache = {}
+    def discrepancy(self, sigma: float, guess: float | None = None, iterations: int = 30,
+                    tol: float = 2e-3) -> tuple[float, np.ndarray]:
+        """(s, net): the s in S_RANGE whose weighted rms residual is sigma (to ``tol`` relative), or
+        the end of the range it cannot reach. The residual grows with s; the search steps by
+        factors of 10 from ``guess`` (the previous iteration's s) to bracket it, then solves
+        rms(log s) = sigma by regula falsi (Illinois), so a warm start costs 3-5 solves."""
+        lo_end, hi_end = np.log(S_RANGE[0]), np.log(S_RANGE[1])
+        cache, values = {}, {}
 
-        def fits(log_s: float) -> bool:
-            cache[log_s] = P = self.solve(float(np.exp(log_s)))
-            return self.residual_rms(P) <= sigma
-        lo, hi = np.log(S_RANGE[0]), np.log(S_RANGE[1])
-        if guess is not None:
-            g = float(np.clip(np.log(guess), lo, hi))
-            a, b = max(lo, g - np.log(30.0)), min(hi, g + np.log(30.0))
-            if (a == lo or fits(a)) and (b == hi or not fits(b)):
-                lo, hi, iterations = a, b, 7
-        if not fits(lo):
-            return float(np.exp(lo)), cache[lo]
-        if fits(hi):
-            return float(np.exp(hi)), cache[hi]
+        def f(x: float) -> float:
+            cache[x] = self.solve(float(np.exp(x)))
+            values[x] = self.residual_rms(cache[x]) / sigma - 1.0
+            return values[x]
+        x0 = float(np.clip(np.log(guess), lo_end, hi_end)) if guess is not None else 0.5 * (lo_end + hi_end)
+        f0 = f(x0)
+        step = np.log(10.0) * (1.0 if f0 < 0 else -1.0)
+        x1, f1 = x0, f0
+        while np.sign(f1) == np.sign(f0) and abs(f1) > tol:
+            if (x1 >= hi_end and step > 0) or (x1 <= lo_end and step < 0):
+                return float(np.exp(x1)), cache[x1]  # the end of the range: residual below (above) sigma
+            x0, f0 = x1, f1
+            x1 = float(np.clip(x1 + step, lo_end, hi_end))
+            f1 = f(x1)
+        a, fa, b, fb = (x0, f0, x1, f1) if x0 < x1 else (x1, f1, x0, f0)
+        side = 0
         for _ in range(iterations):
-            mid = 0.5 * (lo + hi)
-            if fits(mid):
-                lo = mid
+            if abs(fb) <= tol or abs(fa) <= tol:
+                break
+            x = (a * fb - b * fa) / (fb - fa)
+            fx = f(x)
+            if np.sign(fx) == np.sign(fa):
+                a, fa = x, fx
+                if side == -1:
+                    fb *= 0.5
+                side = -1
             else:
-                hi = mid
-        return float(np.exp(lo)), cache[lo]
+                b, fb = x, fx
+                if side == 1:
+                    fa *= 0.5
+                side = 1
+        best = a if abs(values[a]) <= abs(values[b]) else b
+        return float(np.exp(best)), cache[best]
