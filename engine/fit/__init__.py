@@ -28,14 +28,18 @@ use it)::
     res.residuals      # (n_inliers,) signed orthogonal distances of the inliers (scan units)
     res.inliers        # (N,) bool mask over the input points: drop points used by the fit
     res.drop_mask      # (N,) bool: points segmented as the drop (inliers and outliers among them)
-    res.distances      # (N,) float: every input point's distance to the fitted surface
-                       # (NaN for substrate points), for colouring a scan
+    res.distances      # (N,) float: signed distance to the fitted surface of the points the fit
+                       # considered (drop_mask), NaN for the others (substrate, far outliers)
     res.transform      # Frame: .to_substrate(points) / .to_scan(points), .rotation (3, 3), .origin (3,)
-    res.equilibrium    # None, or after res.relax(): dict (distance rms/max, pressure, G, Bond, ...)
+    res.relax(**solver_options)   # relax pinned at the measured line; fills res.equilibrium:
+                       # {distance_rms, distance_max, map (40, 80), gravity_G, converged, steps,
+                       #  message, state (the relaxed Droplet)}; res.laplace() -> {pressure,
+                       #  gravity_G, bond_number} (2H = p - G z over the surface)
 
     fitter = Fitter(pts, **same_options)           # the stepper for hosts (Blender's modal timer):
     while not fitter.done:                         #   each step() does one stage or one iteration,
-        fitter.step()                              #   a fraction of a second for 100 000 points
+        fitter.step()                              #   about 0.1-0.5 s on an idle machine (the last,
+                                                   #   projecting a big cloud, up to ~0.5 s per 100 000)
         show(fitter.progress, fitter.stage)
     res = fitter.result
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..droplet.diagnostics import contact_angles, contact_line_samples, diagnose
 from ..droplet.model import Droplet, Physics, YOUNG_ANGLE_RANGE
-from ..grids import DEFAULT_CLUSTERING, polar_angles
+from ..grids import polar_angles
 from ..loft import Lofter
 from .errors import FitCancelled, ScanError
 from .footpoint import project

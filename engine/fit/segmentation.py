@@ -1,11 +1,9 @@
-"""Which points are the drop: the largest connected cluster above the plane, then every point
-nearer the drop's surface than the substrate.
+"""The seed of the drop: the largest connected cluster of points above the plane.
 
 Never clip at a height: the points closest to the contact line carry the angle. The cluster
 (points higher than a few noise sigmas, connected within a few point spacings) only seeds the
-first surface; afterwards a point belongs to the drop when its distance to the current surface is
-below both its height |z| and ``band`` sigmas (the two-surface rule), so points down to the line
-are kept wherever they lie, at any angle, and substrate points under an overhang are not.
+sphere and the first surface; afterwards each iteration decides which points near the plane belong
+to the drop by their foot points on the current surface (engine.fit.fitter._near_drop).
 """
 from __future__ import annotations
 
@@ -44,9 +42,3 @@ def largest_cluster(points: np.ndarray, z: np.ndarray, sigma: float, min_points:
         raise ScanError(f"no drop above the substrate: its largest cluster has {int(mask.sum())} points; "
                         f"pass a denser scan of the drop")
     return mask
-
-
-def two_surface(distance: np.ndarray, z: np.ndarray, sigma: float, band: float = 4.0) -> np.ndarray:
-    """Drop points by the two-surface rule: |distance to the drop| < min(|z|, band sigma)."""
-    d = np.abs(distance)
-    return (d < band * sigma) & (d <= np.abs(z))
