@@ -101,6 +101,7 @@ class PenalisedSystem:
         Txy, Tz = maps
         self.T = (Txy, Txy, Tz)
         AW = A.T.multiply(weights).tocsr()
+        AtWA = (AW @ A).tocsr()  # once: the x, y and z systems differ only by their maps T
         DtD = (D.T @ D).tocsr()
         ref = reference.reshape(m * n, 3)
         self.M, self.K, self.rhs, self.prior = [], [], [], []
@@ -109,7 +110,7 @@ class PenalisedSystem:
                 self.M.append(self.M[0])
                 self.K.append(self.K[0])
             else:
-                self.M.append((T.T @ (AW @ A) @ T).tocsc())
+                self.M.append((T.T @ AtWA @ T).tocsc())
                 self.K.append((T.T @ DtD @ T).tocsc())
             self.rhs.append(T.T @ (AW @ targets[:, c]))
             self.prior.append(T.T @ (DtD @ ref[:, c]))
