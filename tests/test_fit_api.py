@@ -43,3 +43,18 @@ def test_per_point_arrays():
     centre = np.array([0, 0, -R * np.cos(np.radians(65))])
     exact = np.linalg.norm(pts[res.inliers] - centre, axis=1) - R
     assert np.corrcoef(exact, res.residuals)[0, 1] > 0.99
+
+
+def test_big_cloud_path_iterates_on_a_subset(monkeypatch):
+    """A cloud with more drop points than MAX_FIT_POINTS iterates on a random subset and projects
+    every point at the end: same numbers as the whole fit, residuals for every point."""
+    import engine.fit.fitter as fitter_module
+    pts = spherical_cap_scan(110, 3000, 0.002, seed=13)
+    whole = fit_droplet(pts, grid=12)
+    monkeypatch.setattr(fitter_module, "MAX_FIT_POINTS", 1200)
+    part = fit_droplet(pts, grid=12)
+    a, b = whole.summary(), part.summary()
+    assert abs(a["contact_angle_deg"]["mean"] - b["contact_angle_deg"]["mean"]) < 0.3
+    assert abs(a["volume"] / b["volume"] - 1) < 2e-3
+    assert abs(b["residual_rms"] / 0.002 - 1) < 0.1
+    assert part.inliers.sum() > 0.97 * 3000  # every drop point was projected, not only the subset

@@ -202,10 +202,12 @@ class Fitter:
             weights = np.where(keep, np.minimum(1.0, HUBER * sigma / np.maximum(np.abs(d), 1e-300)), 0.0)
             yield 0.35 + 0.55 * (it + 1) / self.iterations, f"least squares {it + 1}/{self.iterations}"
         # 4. outputs
-        if idx.size < every.size:
+        if idx.size < every.size:  # every point onto the final surface (the subset's from where it is)
+            u_all, v_all = start(X[every])
+            at = np.searchsorted(every, idx)
+            u_all[at], v_all[at] = u, v
             idx = every
-            u, v = start(X[idx])
-            u, v, d, normals = project(surface, X[idx], u, v, iterations=4)
+            u, v, d, normals = project(surface, X[idx], u_all, v_all, iterations=4, order=1)
             keep = (np.abs(d) < band) & (seed[idx] | _near_drop(d, z[idx], normals, sigma))
             weights = keep.astype(float)
         inlier_local = weights > 0

@@ -18,23 +18,27 @@ def _dot(a, b):
     return np.einsum("ij,ij->i", a, b)
 
 
-def project(surface, points: np.ndarray, u: np.ndarray, v: np.ndarray, iterations: int = 3):
+def project(surface, points: np.ndarray, u: np.ndarray, v: np.ndarray, iterations: int = 3, order: int = 2):
     """Improved (u, v), the signed orthogonal distances (positive outside, along Su x Sv) and the
-    unit normals (N, 3) at the foot points."""
+    unit normals (N, 3) at the foot points. ``order=1`` takes Gauss-Newton steps only (first
+    derivatives: about half the evaluation's cost), for starts already close to the foot points."""
     ev = ScatteredEvaluator(surface)
     lo_u, hi_u = surface.domain_u
     lo_v, hi_v = surface.domain_v
-    D = ev.evaluate(u, v, 2)
+    D = ev.evaluate(u, v, order)
     r = D[0, 0] - points
     dist2 = _dot(r, r)
     for _ in range(iterations):
         Su, Sv = D[1, 0], D[0, 1]
         g1, g2 = _dot(r, Su), _dot(r, Sv)
         a, b, c = _dot(Su, Su), _dot(Su, Sv), _dot(Sv, Sv)
-        h11, h12, h22 = a + _dot(r, D[2, 0]), b + _dot(r, D[1, 1]), c + _dot(r, D[0, 2])
-        det = h11 * h22 - h12 * h12
-        newton = (h11 > 0) & (det > 1e-12 * (a * c + 1e-300))
-        h11, h12, h22 = np.where(newton, h11, a), np.where(newton, h12, b), np.where(newton, h22, c)
+        if order == 2:
+            h11, h12, h22 = a + _dot(r, D[2, 0]), b + _dot(r, D[1, 1]), c + _dot(r, D[0, 2])
+            det = h11 * h22 - h12 * h12
+            newton = (h11 > 0) & (det > 1e-12 * (a * c + 1e-300))
+            h11, h12, h22 = np.where(newton, h11, a), np.where(newton, h12, b), np.where(newton, h22, c)
+        else:
+            h11, h12, h22 = a, b, c
         damp = 1e-9 * (a + c) + 1e-300
         h11, h22 = h11 + damp, h22 + damp
         det = h11 * h22 - h12 * h12
@@ -45,7 +49,7 @@ def project(surface, points: np.ndarray, u: np.ndarray, v: np.ndarray, iteration
         dv = np.clip(dv, -0.25 * (hi_v - lo_v), 0.25 * (hi_v - lo_v))
         un = np.clip(u + du, lo_u, hi_u)
         vn = lo_v + np.mod(v + dv - lo_v, hi_v - lo_v)
-        Dn = ev.evaluate(un, vn, 2)
+        Dn = ev.evaluate(un, vn, order)
         rn = Dn[0, 0] - points
         d2n = _dot(rn, rn)
         better = d2n < dist2
