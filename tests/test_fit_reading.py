@@ -96,6 +96,8 @@ def test_scans_that_cannot_be_fitted():
     plane = np.column_stack([np.random.default_rng(1).uniform(-1, 1, (2000, 2)), np.zeros(2000)])
     with pytest.raises(ScanError, match="no drop above the substrate"):
         fit_droplet(plane + np.random.default_rng(2).normal(0, 0.002, plane.shape))
+    with pytest.raises(ScanError, match="does not reach the given plane"):
+        fit_droplet(cap, substrate="0,0,1,5")  # the plane z = -5, far below the scan
     for kw, what in ((dict(grid=3), "grid"), (dict(degree=9), "degree"), (dict(smoothing=-1), "smoothing"),
                      (dict(substrate="1,2"), "substrate")):
         with pytest.raises(ScanError, match=what):
@@ -132,7 +134,12 @@ def test_cli_json_contract(tmp_path):
     from engine.droplet import droplet_from_json
     drop = droplet_from_json(state.read_text())
     assert drop.shape == (16, 16)
-    proc = fit_cli(f, "--substrate", "0,0,1,0", "--smoothing", "1", "--grid", "12")
+    proc = fit_cli(f, "--substrate", "0,0,-2,0", "--smoothing", "1", "--grid", "12", "--json")
+    assert proc.returncode == 0, proc.stderr
+    given = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert given["substrate"]["normal"] == [0.0, 0.0, 1.0]  # the given plane, turned into the drop
+    assert abs(given["substrate"]["point"][2]) < 1e-15
+    proc = fit_cli(f, "--grid", "12")
     assert proc.returncode == 0 and "contact angle" in proc.stdout
 
 

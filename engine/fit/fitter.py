@@ -122,7 +122,8 @@ class Fitter:
         N = pts.shape[0]
         # 1. the substrate plane, oriented into the drop
         size = float(np.linalg.norm(np.ptp(pts, axis=0)))
-        if isinstance(self.options["substrate"], str):
+        auto = isinstance(self.options["substrate"], str) and self.options["substrate"] == "auto"
+        if auto:
             normal, offset, sigma_s, _ = ransac_plane(pts)
         else:
             normal, offset = parse_substrate(self.options["substrate"])
@@ -137,7 +138,6 @@ class Fitter:
         z_scan = pts @ normal + offset
         foot = pts - z_scan[:, None] * normal
         provisional = frame_from_plane(normal, foot.mean(axis=0))
-        auto = isinstance(self.options["substrate"], str)
         no_plane = ScanError("no substrate plane found around the drop (the scan's largest plane does not "
                              "surround it); pass the plane as --substrate NX,NY,NZ,D (substrate=(normal, d))")
         try:
@@ -147,6 +147,10 @@ class Fitter:
                 raise no_plane from None
             raise
         centre = foot[seed].mean(axis=0)
+        height = float(z_scan[seed].max())
+        if not auto and z_scan[seed].min() > 10 * sigma_s + 0.05 * height:
+            raise ScanError(f"the drop does not reach the given plane: its lowest points are "
+                            f"{z_scan[seed].min():.4g} above it; check --substrate (or pass auto)")
         if auto and not _surrounds(provisional.to_substrate(foot[np.abs(z_scan) < 3 * sigma_s]),
                                    provisional.to_substrate(foot[seed])):
             raise no_plane
