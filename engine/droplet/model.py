@@ -10,7 +10,9 @@ grid is re-lofted with two sets of triangular solves. Two layouts:
 
 Physics (surface tension gamma = 1): E = A_lv - cos(theta_Y) A_sl + G * integral(z dV) at fixed
 volume V. ``young_angle`` is in degrees; ``young_angle_field(x, y)`` (degrees, vectorised) may
-replace it for patterned substrates. ``gravity`` is G = rho g / gamma in 1/length^2.
+replace it for patterned substrates, and a ``substrate`` (``engine.substrate.Substrate``: patterns
+with sharp edges, hysteresis, a JSON format) replaces both. ``gravity`` is G = rho g / gamma in
+1/length^2.
 """
 from __future__ import annotations
 
@@ -24,6 +26,7 @@ from ..grids import DEFAULT_CLUSTERING
 from ..loft import Lofter
 from ..nurbs.surface import NurbsSurface
 from ..nurbs.validation import check_choice, check_degree, finite_array
+from ..substrate import Substrate
 
 LAYOUTS = ("polar", "square")
 CONTACT_LINES = ("pinned", "free")
@@ -39,6 +42,7 @@ class Physics:
     young_angle: float = 90.0
     gravity: float = 0.0
     young_angle_field: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+    substrate: Substrate | None = None
 
     def __post_init__(self):
         check_choice(self.contact_line, "contact_line", CONTACT_LINES)
@@ -52,13 +56,24 @@ class Physics:
             raise ValueError(f"gravity must lie in [{glo}, {ghi}] (G = rho g / gamma, 1/length^2), got {self.gravity}")
         if self.young_angle_field is not None and not callable(self.young_angle_field):
             raise ValueError("young_angle_field must be a function (x, y) -> Young angle in degrees")
+        if self.substrate is not None and not isinstance(self.substrate, Substrate):
+            raise ValueError("substrate must be an engine.substrate.Substrate (see load_substrate)")
+        if self.substrate is not None and self.young_angle_field is not None:
+            raise ValueError("give a substrate or a young_angle_field, not both")
 
     @property
     def pinned(self) -> bool:
         return self.contact_line == "pinned"
 
+    @property
+    def patterned(self) -> bool:
+        """Whether the Young angle varies over the substrate (a field or a patterned substrate)."""
+        return self.young_angle_field is not None or (self.substrate is not None and not self.substrate.uniform)
+
     def cos_young(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """cos(theta_Y) at substrate points (x, y)."""
+        if self.substrate is not None:
+            return np.cos(np.radians(self.substrate.young_angle(x, y)))
         if self.young_angle_field is None:
             return np.full(np.shape(x), np.cos(np.radians(self.young_angle)))
         deg = np.asarray(self.young_angle_field(x, y), dtype=float)

@@ -3,7 +3,9 @@
 The dict holds everything needed to continue a relaxation after a save and reload: the data
 points, layout, degree, meridian clustering, the frozen lofting parameters and the physics. A
 damaged dict (missing keys, wrong shapes, NaN, out-of-range values) raises ValueError naming
-what is wrong, so a host application can report it instead of crashing.
+what is wrong, so a host application can report it instead of crashing. ``"substrate"`` holds
+``Substrate.to_dict()`` (null for a uniform Young angle): the one substrate format of the command
+line, the add-on and saved states.
 """
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ import numpy as np
 
 from ..loft import Lofter
 from ..nurbs.surface import NurbsSurface
+from ..substrate import substrate_from_dict
 from .model import Droplet, Physics
 
 FORMAT = "droplet-state"
@@ -28,6 +31,7 @@ def droplet_to_dict(droplet: Droplet) -> dict:
         "params_u": droplet.lofter.params_u.tolist(), "params_v": droplet.lofter.params_v.tolist(),
         "physics": {"volume": ph.volume, "contact_line": ph.contact_line, "young_angle": ph.young_angle,
                     "gravity": ph.gravity},
+        "substrate": None if ph.substrate is None else ph.substrate.to_dict(),
     }
 
 
@@ -39,8 +43,15 @@ def droplet_from_dict(data: dict) -> Droplet:
         raise ValueError(f"state: unsupported version {data.get('version')!r}, this engine reads {VERSION}")
     try:
         ph = data["physics"]
+        substrate = data.get("substrate")
+        if substrate is not None:
+            try:
+                substrate = substrate_from_dict(substrate)
+            except ValueError as exc:
+                raise ValueError(f"state: substrate.{exc}") from None
         physics = Physics(volume=float(ph["volume"]), contact_line=ph["contact_line"],
-                          young_angle=float(ph["young_angle"]), gravity=float(ph["gravity"]))
+                          young_angle=float(ph["young_angle"]), gravity=float(ph["gravity"]),
+                          substrate=substrate)
         points = np.asarray(data["points"], dtype=float)
         params_u = np.asarray(data["params_u"], dtype=float)
         params_v = np.asarray(data["params_v"], dtype=float)
