@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import handlers, operators, panel, properties
+from . import handlers, operators, panel, properties, substrate
 
 _CLASSES = (*operators.CLASSES, *panel.CLASSES)
 
@@ -16,11 +16,13 @@ def register() -> None:
     properties.register()
     for cls in _CLASSES:
         bpy.utils.register_class(cls)
+    substrate.register()  # after the droplet panels: its panel comes below them
     handlers.register()
 
 
 def unregister() -> None:
     handlers.unregister()
+    substrate.unregister()
     for cls in reversed(_CLASSES):
         bpy.utils.unregister_class(cls)
     properties.unregister()

@@ -10,6 +10,7 @@ import textwrap
 import bpy
 
 from . import bake, engine_link, running, store
+from .substrate import panel as substrate_panel
 from .properties import create_properties, draw_create_options, draw_perturb_options, perturb_properties
 
 
@@ -74,6 +75,7 @@ class DROPLET_PT_physics(_NeedsDroplet, bpy.types.Panel):
         layout.enabled = running.session_of(obj) is None
         for name in ("method", "contact_line", "young_angle", "gravity"):
             layout.prop(s, name)
+        substrate_panel.draw_wetting(layout, obj)  # the substrate picker and hysteresis angles
         row = layout.row(align=True)
         row.prop(s, "tolerance")
         row.label(text=f"{s.tolerance:.1e}")  # the field shows at most 6 decimals

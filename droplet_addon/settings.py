@@ -9,13 +9,16 @@ from __future__ import annotations
 import math
 
 from . import engine_link, limits
+from .substrate import link as substrate_link
 
 def physics_changes(obj) -> dict:
     """The solver-facing physics from the object's settings, checked (names and ranges in errors)."""
     s = obj.droplet
     young = limits.check_angle("young_angle", s.young_angle, limits.YOUNG_ANGLE_DEG)
     gravity = limits.check_range("gravity", s.gravity, limits.GRAVITY, "(1/length^2)")
-    return {"contact_line": s.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
+    changes = {"contact_line": s.contact_line.lower(), "young_angle": float(young), "gravity": float(gravity)}
+    changes.update(substrate_link.physics_changes(obj))  # the picked substrate and hysteresis
+    return changes
 
 
 def solver_options(obj) -> dict:

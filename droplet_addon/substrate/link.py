@@ -1,0 +1,53 @@
+"""A droplet's substrate for the engine: the picked Substrate object's map and the hysteresis angles.
+
+``physics_changes(obj)`` is what ``settings.physics_changes`` adds to a droplet's physics before
+every relaxation, step, bake or protocol: ``{"substrate": Substrate}`` built by the engine from
+the picked Substrate object's specification (the droplet's Young angle and, with hysteresis on,
+its advancing and receding angles fill in what the specification leaves out; the file's own
+keys win), a uniform substrate with hysteresis when none is picked, or ``{"substrate": None}``.
+"""
+from __future__ import annotations
+
+import math
+
+from .. import limits
+from ..limits import InputError
+from . import map_object, painting
+
+HYSTERESIS_DEG = (1.0, 180.0)
+
+
+def hysteresis_defaults(obj) -> dict:
+    """Degrees: young_angle and, with hysteresis on, advancing_angle and receding_angle (checked)."""
+    w = obj.droplet_wetting
+    out = {"young_angle": math.degrees(obj.droplet.young_angle)}
+    if w.use_hysteresis:
+        adv = limits.check_angle("advancing_angle", w.advancing_angle, HYSTERESIS_DEG)
+        rec = limits.check_angle("receding_angle", w.receding_angle, HYSTERESIS_DEG)
+        if rec > adv:
+            raise InputError(f"receding_angle must be at most advancing_angle ({adv:.4g} degrees), got {rec:.4g}")
+        out.update(advancing_angle=adv, receding_angle=rec)
+    return out
+
+
+def physics_changes(obj) -> dict:
+    """{"substrate": the engine Substrate of droplet ``obj``, or None for the plain Young angle}."""
+    w = getattr(obj, "droplet_wetting", None)
+    if w is None:
+        return {}
+    defaults = hysteresis_defaults(obj)
+    picked = w.substrate
+    if picked is not None and map_object.is_substrate(picked) and len(picked.users_collection) > 0:
+        if picked.droplet_substrate.source == "PAINTED":
+            painting.ensure_raster(picked)
+        return {"substrate": map_object.substrate_of(picked, defaults=defaults)}
+    if w.use_hysteresis:
+        eng = map_object.substrate_engine()
+        return {"substrate": eng.uniform_substrate(defaults["young_angle"], defaults["advancing_angle"],
+                                                   defaults["receding_angle"])}
+    return {"substrate": None} if _engine_has_substrates() else {}
+
+
+def _engine_has_substrates() -> bool:
+    from .. import engine_link
+    return "substrate" in getattr(engine_link.droplet().Physics, "__dataclass_fields__", {})

@@ -1,0 +1,190 @@
+"""The Substrate object: a plane mesh at z = 0 that shows a wettability map as vertex colours.
+
+Attributes on the plane (point domain, one value per vertex):
+- ``wettability``: FLOAT_COLOR, the angle colour map (violet: smallest angle, yellow: largest);
+- ``young_angle`` (and ``advancing_angle``, ``receding_angle`` when the map has hysteresis):
+  FLOAT, the engine's ``Substrate.young_angle(x, y)`` etc. at the vertex, in degrees.
+The vertices form a regular ``resolution`` x ``resolution`` grid over [-size, size]^2 in the
+object's local x, y (row-major, x fastest), which is the droplet's frame when the plane sits at
+the droplet's origin. The add-on evaluates nothing itself: every angle comes from the engine.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+
+import bpy
+import numpy as np
+
+from .. import engine_link
+from ..limits import InputError
+from .properties import LEGEND_STOPS
+
+COLOR_ATTRIBUTE = "wettability"
+ANGLE_ATTRIBUTES = {"young_angle": "young_angle", "advancing_angle": "advancing_angle",
+                    "receding_angle": "receding_angle"}
+MATERIAL_NAME = "Droplet Wettability"
+
+
+def is_substrate(obj) -> bool:
+    return obj is not None and obj.type == "MESH" and obj.droplet_substrate.is_substrate
+
+
+def substrate_engine():
+    """The engine's substrate package (load_substrate, substrate_from_dict, uniform_substrate, ...)."""
+    return engine_link.load("substrate")
+
+
+def spec_of(obj) -> dict:
+    try:
+        spec = json.loads(obj.droplet_substrate.spec)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"Substrate {obj.name!r}: its stored specification is damaged ({exc}); load or "
+                         "make it again") from None
+    if not isinstance(spec, dict):
+        raise InputError(f"Substrate {obj.name!r}: its stored specification is not a JSON object")
+    return spec
+
+
+def base_dir(obj) -> str | None:
+    """Where relative raster paths of the map are resolved: its JSON file's folder, else the .blend's."""
+    path = obj.droplet_substrate.filepath
+    if path:
+        return os.path.dirname(bpy.path.abspath(path))
+    return os.path.dirname(bpy.data.filepath) if bpy.data.filepath else None
+
+
+def substrate_of(obj, defaults: dict | None = None):
+    """The engine Substrate the object's specification describes (errors name the key and the object)."""
+    eng = substrate_engine()
+    try:
+        return eng.substrate_from_dict(spec_of(obj), base_dir=base_dir(obj), defaults=defaults)
+    except ValueError as exc:
+        raise InputError(f"Substrate {obj.name!r}: {exc}") from None
+
+
+def grid_xy(size: float, resolution: int) -> np.ndarray:
+    """(resolution^2, 2) vertex x, y of the plane, row-major with x fastest."""
+    t = np.linspace(-size, size, resolution)
+    x, y = np.meshgrid(t, t)
+    return np.column_stack([x.ravel(), y.ravel()])
+
+
+def build_plane(mesh, size: float, resolution: int) -> None:
+    """Replace the mesh by the regular grid of quads over [-size, size]^2 at z = 0."""
+    n = resolution
+    mesh.clear_geometry()
+    co = np.zeros((n * n, 3), dtype=np.float32)
+    co[:, :2] = grid_xy(size, n)
+    i, j = np.meshgrid(np.arange(n - 1), np.arange(n - 1))
+    corner = (j * n + i).ravel()
+    quads = np.column_stack([corner, corner + 1, corner + n + 1, corner + n]).astype(np.int32)
+    mesh.vertices.add(n * n)
+    mesh.vertices.foreach_set("co", co.ravel())
+    mesh.loops.add(quads.size)
+    mesh.loops.foreach_set("vertex_index", quads.ravel())
+    mesh.polygons.add(len(quads))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, quads.size, 4, dtype=np.int32))
+    try:
+        mesh.polygons.foreach_set("loop_total", np.full(len(quads), 4, dtype=np.int32))
+    except (AttributeError, TypeError):  # read-only where Blender derives sizes from loop_start
+        pass
+    mesh.update(calc_edges=True)
+
+
+def _point_attribute(mesh, name: str, kind: str):
+    attr = mesh.attributes.get(name)
+    if attr is not None and (attr.domain != "POINT" or attr.data_type != kind):
+        mesh.attributes.remove(attr)
+        attr = None
+    return attr or mesh.attributes.new(name, kind, "POINT")
+
+
+def vertex_xy(obj) -> np.ndarray:
+    co = np.empty(len(obj.data.vertices) * 3)
+    obj.data.vertices.foreach_get("co", co)
+    return co.reshape(-1, 3)[:, :2]
+
+
+def show(obj, substrate=None) -> None:
+    """(Re)build the plane if its size or resolution changed, evaluate the map's angles on its
+    vertices through the engine and write them and their colours; set the legend."""
+    settings = obj.droplet_substrate
+    mesh = obj.data
+    n = int(settings.resolution)
+    if n < 2 or n > 4096:
+        raise InputError(f"resolution must be an integer from 2 to 4096, got {n}")
+    if len(mesh.vertices) != n * n or not np.allclose(np.abs(vertex_xy(obj)).max(), settings.size, rtol=1e-6):
+        build_plane(mesh, settings.size, n)
+    substrate = substrate if substrate is not None else substrate_of(obj)
+    xy = vertex_xy(obj)
+    young = np.asarray(substrate.young_angle(xy[:, 0], xy[:, 1]), dtype=np.float64)
+    fields = {"young_angle": young}
+    if getattr(substrate, "has_hysteresis", False):
+        fields["advancing_angle"] = np.asarray(substrate.advancing_angle(xy[:, 0], xy[:, 1]), dtype=float)
+        fields["receding_angle"] = np.asarray(substrate.receding_angle(xy[:, 0], xy[:, 1]), dtype=float)
+    for name in ANGLE_ATTRIBUTES:
+        if name not in fields and name in mesh.attributes and name != "young_angle":
+            mesh.attributes.remove(mesh.attributes[name])
+    for name, values in fields.items():
+        _point_attribute(mesh, name, "FLOAT").data.foreach_set("value", values.astype(np.float32))
+    host = engine_link.host()
+    low, high = host.angle_range(young)
+    color = _point_attribute(mesh, COLOR_ATTRIBUTE, "FLOAT_COLOR")
+    color.data.foreach_set("color", host.angle_rgba(young, low, high).ravel())
+    _make_active_color(mesh, COLOR_ATTRIBUTE)
+    settings.legend_low, settings.legend_high = math.radians(low), math.radians(high)
+    for k, (_angle, rgba) in enumerate(host.angle_legend(low, high, LEGEND_STOPS)):
+        setattr(settings, f"legend_color_{k}", rgba)
+    mesh.update()
+
+
+def _make_active_color(mesh, name: str) -> None:
+    colors = mesh.color_attributes
+    index = colors.find(name)
+    if index >= 0:
+        colors.active_color_index = index
+        if hasattr(colors, "render_color_index"):
+            colors.render_color_index = index
+
+
+def wettability_material():
+    """The shared material (one per file): Attribute "wettability" -> Principled BSDF base colour."""
+    mat = bpy.data.materials.get(MATERIAL_NAME)
+    if mat is not None:
+        return mat
+    mat = bpy.data.materials.new(MATERIAL_NAME)
+    if mat.node_tree is None:
+        mat.use_nodes = True
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    bsdf = next((n for n in nodes if n.type == "BSDF_PRINCIPLED"), None) or nodes.new("ShaderNodeBsdfPrincipled")
+    attr = nodes.new("ShaderNodeAttribute")
+    attr.attribute_name = COLOR_ATTRIBUTE
+    attr.location = (bsdf.location[0] - 300, bsdf.location[1])
+    links.new(attr.outputs["Color"], bsdf.inputs["Base Color"])
+    return mat
+
+
+def new_substrate_object(context, name: str, location) -> bpy.types.Object:
+    """A new, empty Substrate object linked into the active collection at ``location``."""
+    collection = context.collection or context.scene.collection
+    obj = bpy.data.objects.new(name, bpy.data.meshes.new(name))
+    collection.objects.link(obj)
+    obj.location = location
+    obj.data.materials.append(wettability_material())
+    obj.droplet_substrate.is_substrate = True
+    obj.hide_render = False
+    return obj
+
+
+def set_spec(obj, spec: dict, source: str, filepath: str = "") -> None:
+    """Store the specification (and its source) on the object, check it through the engine and show it."""
+    settings = obj.droplet_substrate
+    old = (settings.spec, settings.source, settings.filepath)
+    settings.spec, settings.source, settings.filepath = json.dumps(spec), source, filepath
+    try:
+        show(obj)
+    except (InputError, ValueError):
+        settings.spec, settings.source, settings.filepath = old
+        raise

@@ -1,0 +1,67 @@
+"""The Substrate panel (Droplet tab) and the substrate block of the droplet's Physics panel."""
+from __future__ import annotations
+
+import math
+
+import bpy
+
+from .operators import active_substrate
+from .properties import LEGEND_STOPS, draw_preset_options, preset_properties
+
+
+def draw_wetting(layout, obj) -> None:
+    """The droplet's substrate picker and hysteresis angles (drawn inside the Physics panel)."""
+    w = obj.droplet_wetting
+    layout.prop(w, "substrate")
+    layout.prop(w, "use_hysteresis")
+    if w.use_hysteresis:
+        col = layout.column(align=True)
+        col.prop(w, "advancing_angle", text="Advancing")
+        col.prop(w, "receding_angle", text="Receding")
+
+
+def draw_legend(layout, sub) -> None:
+    """Colour swatches of the angle scale with their angles (degrees)."""
+    s = sub.droplet_substrate
+    box = layout.box()
+    box.label(text="Young angle (deg)")
+    row = box.row(align=True)
+    lo, hi = math.degrees(s.legend_low), math.degrees(s.legend_high)
+    for k in range(LEGEND_STOPS):
+        col = row.column(align=True)
+        col.enabled = False
+        col.prop(s, f"legend_color_{k}", text="")
+        col.label(text=f"{lo + (hi - lo) * k / (LEGEND_STOPS - 1):.0f}")
+
+
+class DROPLET_PT_substrate(bpy.types.Panel):
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Droplet"
+    bl_label = "Substrate"
+    bl_idname = "DROPLET_PT_substrate"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        tool = context.scene.droplet_substrate_tool
+        draw_preset_options(layout, tool)
+        op = layout.operator("droplet.substrate_add", icon="MESH_GRID")
+        for name in preset_properties():
+            setattr(op, name, getattr(tool, name))
+        layout.operator("droplet.substrate_load", icon="FILE_FOLDER")
+        sub = active_substrate(context)
+        if sub is None:
+            return
+        s = sub.droplet_substrate
+        layout.label(text=f"{sub.name} ({s.source.lower()})", icon="MESH_GRID")
+        draw_legend(layout, sub)
+        col = layout.column(align=True)
+        col.prop(s, "paint_min_angle")
+        col.prop(s, "paint_max_angle")
+        row = layout.row(align=True)
+        row.operator("droplet.substrate_paint", icon="BRUSH_DATA")
+        row.operator("droplet.substrate_apply_paint", icon="CHECKMARK")
+
+
+CLASSES = (DROPLET_PT_substrate,)
