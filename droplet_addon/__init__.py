@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import handlers, operators, panel, properties, substrate
+from . import handlers, operators, panel, properties, protocol, substrate
 
 _CLASSES = (*operators.CLASSES, *panel.CLASSES)
 
@@ -16,12 +16,14 @@ def register() -> None:
     properties.register()
     for cls in _CLASSES:
         bpy.utils.register_class(cls)
-    substrate.register()  # after the droplet panels: its panel comes below them
+    substrate.register()  # after the droplet panels: theirs come below them
+    protocol.register()
     handlers.register()
 
 
 def unregister() -> None:
     handlers.unregister()
+    protocol.unregister()
     substrate.unregister()
     for cls in reversed(_CLASSES):
         bpy.utils.unregister_class(cls)
