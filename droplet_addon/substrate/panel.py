@@ -40,7 +40,6 @@ class DROPLET_PT_substrate(bpy.types.Panel):
     bl_category = "Droplet"
     bl_label = "Substrate"
     bl_idname = "DROPLET_PT_substrate"
-    bl_options = {"DEFAULT_CLOSED"}
 
     def draw(self, context):
         layout = self.layout

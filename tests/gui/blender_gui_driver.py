@@ -15,7 +15,9 @@ any exception is printed (a traceback in the log fails the test) and recorded.
 5. undo for real: a single step from a key press (F5, bound to droplet.step here: operators run
    from events push undo steps, calls from a timer do not), Ctrl+Z brings the state back, and
    stepping again gives the same result up to rounding (no stale cache);
-6. a second run, cancelled with a right-click, restores too.
+6. a second run, cancelled with a right-click, restores too;
+7. a drop relaxed on a preset substrate (a wettable disk on a repellent plane), screenshot;
+8. a modal protocol cancelled with Esc restores exactly.
 """
 import json
 import math
@@ -350,6 +352,83 @@ def step_machine():
         results["right_click_restores"] = (not running()) and bool(np.array_equal(mesh_co(obj), co)) \
             and obj.droplet.state == st
         results["phases"].append("right-click checked")
+        state["phase"] = "substrate"
+        return 0.2
+    if phase == "substrate":  # a drop relaxed on a preset substrate (a wettable disk on a repellent plane)
+        obj = bpy.data.objects["Droplet"]
+        with override():
+            bpy.ops.droplet.reset()
+            assert bpy.ops.droplet.substrate_add(preset="DISK", radius=1.5, patch_angle=math.radians(60.0),
+                                                 background_angle=math.radians(120.0), size=2.5,
+                                                 resolution=256) == {"FINISHED"}
+            result = bpy.ops.droplet.relax(contact_line="FREE", young_angle=math.radians(90.0),
+                                           tolerance=1e-7, max_steps=2000)
+        obj = bpy.data.objects["Droplet"]
+        sub = obj.droplet_wetting.substrate
+        results["substrate"] = {
+            "relax_result": sorted(result), "name": sub.name if sub else None,
+            "vertices": len(sub.data.vertices) if sub else 0,
+            "legend_deg": [math.degrees(sub.droplet_substrate.legend_low),
+                           math.degrees(sub.droplet_substrate.legend_high)] if sub else None,
+            "state_substrate": json.loads(obj.droplet.state).get("substrate"),
+            "contact_angle": obj.droplet.contact_angle, "converged": obj.droplet.converged,
+            "contact_angle_is_radians": obj.droplet.bl_rna.properties["contact_angle"].subtype == "ANGLE"}
+        area.spaces.active.shading.type = "SOLID"
+        area.spaces.active.shading.color_type = "VERTEX"
+        with override():
+            bpy.ops.view3d.view_all()
+        area.tag_redraw()
+        state["phase"] = "substrate_shot"
+        return 1.0
+    if phase == "substrate_shot":
+        shot = SHOT.replace(".png", "_substrate.png")
+        with override():
+            bpy.ops.screen.screenshot(filepath=shot)
+        results["substrate_screenshot"] = shot
+        results["phases"].append("relaxed on a substrate")
+        state["phase"] = "protocol"
+        return 0.2
+    if phase == "protocol":  # a modal protocol cancelled with Esc restores exactly
+        obj = bpy.data.objects["Droplet"]
+        state["before3"] = {"co": mesh_co(obj), "state": obj.droplet.state, "table": obj.droplet_protocol.table,
+                            "message": obj.droplet.message}
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        with override():
+            result = bpy.ops.droplet.protocol("INVOKE_DEFAULT", volumes="2.2,3,4,5,6,7,8", tolerance=1e-14,
+                                              max_steps=100000, budget_ms=4.0)
+        results["protocol_invoke_result"] = sorted(result)
+        state["phase"] = "protocol_wait"
+        state["last"] = state["before3"]["co"]
+        state["changes"] = 0
+        state["t_invoke"] = time.time()
+        return 0.05
+    if phase == "protocol_wait":
+        obj = bpy.data.objects["Droplet"]
+        co = mesh_co(obj)
+        state["changes"] += int(not np.array_equal(co, state["last"]))
+        state["last"] = co
+        if not running():
+            results["errors"].append(f"the protocol ended before Esc ({state['changes']} changes)")
+            finish(False)
+            return None
+        if state["changes"] >= 3 or time.time() - state["t_invoke"] > WAIT_LIMIT_S:
+            results["protocol_changes_before_esc"] = state["changes"]
+            xdo("key", "Escape")
+            state["phase"] = "protocol_check"
+            state["esc_at"] = time.time()
+            return 0.3
+        return 0.05
+    if phase == "protocol_check":
+        if running() and time.time() - state["esc_at"] < 5:
+            return 0.2
+        obj = bpy.data.objects["Droplet"]
+        b = state["before3"]
+        results["protocol_esc_restores"] = {
+            "running": running(), "co": bool(np.array_equal(mesh_co(obj), b["co"])),
+            "state": obj.droplet.state == b["state"], "table": obj.droplet_protocol.table == b["table"],
+            "message": obj.droplet.message == b["message"]}
+        results["phases"].append("protocol esc checked")
         finish(True)
         return None
     raise RuntimeError(f"unknown phase {phase}")

@@ -5,6 +5,7 @@ go to the pytest temporary directory and, if DROPLET_GUI_ARTEFACTS is set, are c
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import shutil
@@ -86,7 +87,7 @@ def gui_run(tmp_path_factory):
     target = os.environ.get("DROPLET_GUI_ARTEFACTS")
     if target:
         Path(target).mkdir(parents=True, exist_ok=True)
-        for name in ("viewport_and_panel.png", "blender.log", "results.json"):
+        for name in ("viewport_and_panel.png", "viewport_and_panel_substrate.png", "blender.log", "results.json"):
             if (work / name).exists():
                 shutil.copy(work / name, Path(target) / name)
     return {"returncode": proc.returncode, "log": text, "results": results, "work": work,
@@ -157,6 +158,26 @@ def test_screenshot_of_viewport_and_panel_was_saved(gui_run):
     shot = Path(gui_run["results"]["screenshot"])
     assert shot.exists() and shot.stat().st_size > 10_000
     assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_drop_relaxes_on_a_preset_substrate(gui_run):
+    """A hemisphere (V = 2 pi / 3) with a free line on a 60 degree disk of radius 1.5 in a 120 degree
+    plane: the equilibrium is the 60 degree cap of that volume, base radius 1.277 < 1.5 (closed form)."""
+    r = gui_run["results"]["substrate"]
+    assert r["relax_result"] == ["FINISHED"] and r["vertices"] == 256 * 256
+    assert r["legend_deg"] == pytest.approx([60.0, 120.0], abs=1e-3)
+    assert r["state_substrate"]["patches"][0]["shape"] == "disk"
+    angle = math.degrees(r["contact_angle"]) if r["contact_angle_is_radians"] else r["contact_angle"]
+    assert r["converged"] and angle == pytest.approx(60.0, abs=0.5)
+    shot = Path(gui_run["results"]["substrate_screenshot"])
+    assert shot.exists() and shot.stat().st_size > 10_000
+
+
+def test_modal_protocol_esc_restores_exactly(gui_run):
+    r = gui_run["results"]
+    assert r["protocol_invoke_result"] == ["RUNNING_MODAL"] and r["protocol_changes_before_esc"] >= 3
+    assert r["protocol_esc_restores"] == {"running": False, "co": True, "state": True, "table": True,
+                                          "message": True}
 
 
 def test_the_example_runs_under_the_blender_binary(gui_run, tmp_path):
