@@ -1,11 +1,12 @@
 """droplet.create: a new droplet object (tessellated NURBS surface) and its control-grid object."""
 from __future__ import annotations
 
+import math
 import uuid
 
 import bpy
 
-from .. import display, engine_link, limits, material, settings
+from .. import display, engine_link, limits, material, settings, versioning
 from ..limits import InputError
 from ..properties import add_properties, create_properties, draw_create_options
 from .common import USER_ERRORS, adopt, fail, set_poll_message
@@ -19,23 +20,19 @@ def build_droplet(op):
     if degree > grid - 1:
         raise InputError(f"degree must be at most grid - 1 = {grid - 1} for a {grid} x {grid} grid, "
                          f"got {degree}")
-    radius = limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)")
-    volume = (limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)")
-              if op.size_by == "VOLUME" else None)
+    by_volume = op.size_by in {"VOLUME", "VOLUME_ANGLE"}
+    by_angle = op.size_by in {"ANGLE", "VOLUME_ANGLE"}
+    radius = (None if op.size_by == "VOLUME_ANGLE"
+              else limits.check_range("base_radius", op.base_radius, limits.LENGTH, "(length)"))
+    volume = limits.check_range("volume", op.volume, limits.VOLUME, "(length^3)") if by_volume else None
     if op.shape == "DOME":
-        if op.size_by == "ANGLE":
+        if by_angle:
             raise InputError("size_by: a quartic dome is sized by its half width and volume (or height), "
                              "not by a contact angle")
         return eng.quartic_dome(grid=grid, degree=degree, half_width=radius, volume=volume)
-    kwargs = {"base_radius": radius}
-    if op.size_by == "VOLUME":
-        kwargs["volume"] = volume
-    elif op.size_by == "ANGLE":
-        kwargs["contact_angle"] = limits.check_angle("contact_angle", op.contact_angle,
-                                                     limits.CONTACT_ANGLE_DEG)
-    else:
-        kwargs["contact_angle"] = 90.0
-    return eng.spherical_cap(grid=grid, degree=degree, **kwargs)
+    angle = (limits.check_angle("contact_angle", op.contact_angle, limits.CONTACT_ANGLE_DEG) if by_angle
+             else None if by_volume else 90.0)
+    return eng.spherical_cap(grid=grid, degree=degree, base_radius=radius, volume=volume, contact_angle=angle)
 
 
 def new_droplet_objects(context, drop, name: str = "Droplet"):
@@ -53,6 +50,7 @@ def new_droplet_objects(context, drop, name: str = "Droplet"):
     obj.data.materials.append(material.curvature_material())
     s = obj.droplet
     s.role, s.uid, s.partner = "SURFACE", uuid.uuid4().hex, cage
+    s.version = versioning.SETTINGS_VERSION
     cage.droplet.role, cage.droplet.uid, cage.droplet.partner = "CAGE", s.uid, obj
     settings.adopt_physics(obj, drop)
     adopt(obj, drop, "created")  # display.show builds both meshes: they have no vertices yet
@@ -87,7 +85,7 @@ class DROPLET_OT_create(bpy.types.Operator):
         m, n = drop.shape
         self.report({"INFO"}, f"Created {obj.name!r}: {drop.layout} {m} x {n} grid, degree {drop.degree}, "
                               f"volume {drop.physics.volume:.6g}, "
-                              f"contact angle {obj.droplet.contact_angle:.2f} deg")
+                              f"contact angle {math.degrees(obj.droplet.contact_angle):.2f} deg")
         return {"FINISHED"}
 
     def draw(self, context):

@@ -12,10 +12,11 @@ from .colormap import (COLOR_KINDS, ColorLegend, curvature_colors, diverging_rgb
                        principal_curvatures)
 from .history import HISTORY_FIELDS, history_csv
 from .raster_plot import protocol_plot
+from .session import RelaxSession, TickBudget, TickReport, status_text, tolerance_progress
 from .state_table import jump_volumes, states_csv
-from .session import RelaxSession, TickBudget, TickReport, status_text
 
 __all__ = ["angle_legend", "angle_range", "angle_rgba", "protocol_plot", "jump_volumes", "states_csv",
            "COLOR_KINDS", "ColorLegend", "curvature_colors", "diverging_rgba", "legend_for",
            "principal_curvatures",
-           "HISTORY_FIELDS", "history_csv", "RelaxSession", "TickBudget", "TickReport", "status_text"]
+           "HISTORY_FIELDS", "history_csv", "RelaxSession", "TickBudget", "TickReport", "status_text",
+           "tolerance_progress"]
