@@ -34,19 +34,23 @@ class DROPLET_OT_protocol(SolverProperties, bpy.types.Operator):
                              options={"SKIP_SAVE"},
                              description="Milliseconds of solver work per timer tick in an interactive run")
 
-    def _prepare(self, context):
-        """Sync the settings both ways and start the run; returns (object, ProtocolRun)."""
-        obj = store.active_droplet(context)
-        self.sync_settings(obj)
+    def _chosen(self, obj) -> tuple[dict, list[float]]:
+        """The protocol values this call uses (those the caller set, else the droplet's) and the
+        volumes they give, checked before anything is written."""
         p = obj.droplet_protocol
-        for name in SETTINGS:
+        chosen = {name: getattr(self, name) if self.properties.is_property_set(name) else getattr(p, name)
+                  for name in SETTINGS}
+        volumes = parse_volumes(chosen["volumes"]) if chosen["volumes"].strip() else \
+            volume_range(chosen["volume_start"], chosen["volume_end"], chosen["count"])
+        return chosen, volumes
+
+    def _keep(self, obj, chosen: dict) -> None:
+        """Write the values the caller set to the droplet, show the others in the redo panel."""
+        for name, value in chosen.items():
             if self.properties.is_property_set(name):
-                setattr(p, name, getattr(self, name))
+                setattr(obj.droplet_protocol, name, value)
             else:
-                setattr(self, name, getattr(p, name))
-        volumes = parse_volumes(p.volumes) if p.volumes.strip() else \
-            volume_range(p.volume_start, p.volume_end, p.count)
-        return obj, ProtocolRun(obj, volumes)
+                setattr(self, name, value)
 
     def _report(self, obj, run) -> None:
         p = run.protocol
@@ -58,12 +62,19 @@ class DROPLET_OT_protocol(SolverProperties, bpy.types.Operator):
 
     # --------------------------------------------------------------- synchronous (scripts)
     def execute(self, context):
-        try:
-            obj, run = self._prepare(context)
+        obj = store.active_droplet(context)
+
+        def run_through():
+            run = ProtocolRun(obj, volumes)
             run.run()
             commit(obj, run, context.scene, self.frames_per_state)
+            return run
+        try:
+            chosen, volumes = self._chosen(obj)
+            run = self.guarded(obj, run_through)  # a refused call puts the solver settings back
         except USER_ERRORS as exc:
             return fail(self, exc)
+        self._keep(obj, chosen)
         self._report(obj, run)
         return {"FINISHED"}
 
@@ -71,12 +82,16 @@ class DROPLET_OT_protocol(SolverProperties, bpy.types.Operator):
     def invoke(self, context, event):
         if context.window is None:
             return self.execute(context)
+        obj = store.active_droplet(context)
+        snap = capture(obj)  # before the settings are written: Esc puts them back too
         try:
-            obj, run = self._prepare(context)
+            chosen, volumes = self._chosen(obj)
+            run = self.guarded(obj, lambda: ProtocolRun(obj, volumes))
         except USER_ERRORS as exc:
             return fail(self, exc)
+        self._keep(obj, chosen)
         self._name, self._uid, self._run = obj.name_full, obj.droplet.uid, run
-        self._snapshot = capture(obj)
+        self._snapshot = snap
         from .. import bake
         bake.clear(obj)  # the snapshot holds it; Esc brings it back
         self._budget = engine_link.host().TickBudget(self.budget_ms / 1000.0)

@@ -4,23 +4,18 @@ from __future__ import annotations
 import bpy
 
 from .. import running, store
+from ..panel import ORDER, NeedsDroplet
 from . import plot_image
 from .run import states_of
 
 SHOWN_ROWS = 6
 
 
-class DROPLET_PT_protocol(bpy.types.Panel):
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Droplet"
+class DROPLET_PT_protocol(NeedsDroplet, bpy.types.Panel):
     bl_label = "Protocol"
     bl_idname = "DROPLET_PT_protocol"
+    bl_order = ORDER["run"] + 5  # between Run and Display
     bl_options = {"DEFAULT_CLOSED"}
-
-    @classmethod
-    def poll(cls, context):
-        return store.active_droplet(context) is not None
 
     def draw(self, context):
         obj = store.active_droplet(context)

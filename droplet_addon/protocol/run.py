@@ -14,6 +14,7 @@ import math
 from .. import bake, display, engine_link, records, settings, snapshot, store
 from ..limits import InputError
 from . import plot_image
+from .properties import SETTINGS
 
 MAX_VOLUMES = 1000
 
@@ -81,6 +82,9 @@ class ProtocolRun:
     def max_steps(self) -> int:
         return len(self.volumes)
 
+    residual = None  # the Run panel shows a residual for relaxations only
+    tol = None
+
     def step(self) -> bool:
         """One solver step of the protocol; False once it is done."""
         if self.protocol.done:
@@ -106,13 +110,15 @@ class ProtocolRun:
 def capture(obj) -> dict:
     """What a protocol run changes on ``obj`` (for Esc): the relax snapshot and the protocol table."""
     p = obj.droplet_protocol
-    return {"droplet": snapshot.capture(obj), "protocol": (p.table, p.jumps, p.message)}
+    return {"droplet": snapshot.capture(obj),
+            "protocol": {name: getattr(p, name) for name in ("table", "jumps", "message", *SETTINGS)}}
 
 
 def restore(obj, snap: dict) -> None:
     snapshot.restore(obj, snap["droplet"])
     p = obj.droplet_protocol
-    p.table, p.jumps, p.message = snap["protocol"]
+    for name, value in snap["protocol"].items():
+        setattr(p, name, value)
 
 
 def states_of(obj) -> list[dict]:

@@ -5,6 +5,8 @@ import math
 
 import bpy
 
+from .. import running, store
+from ..panel import DROPLET_PT_physics, DropletPanel, ORDER
 from .operators import active_substrate
 from .properties import LEGEND_STOPS, draw_preset_options, preset_properties
 
@@ -34,12 +36,23 @@ def draw_legend(layout, sub) -> None:
         col.label(text=f"{lo + (hi - lo) * k / (LEGEND_STOPS - 1):.0f}")
 
 
-class DROPLET_PT_substrate(bpy.types.Panel):
-    bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "Droplet"
+def draw_physics_block(self, context) -> None:
+    """Appended to the droplet's Physics panel (greyed out while the droplet is being relaxed)."""
+    obj = store.active_droplet(context)
+    if obj is None:
+        return
+    layout = self.layout
+    layout.use_property_split = True
+    layout.use_property_decorate = False
+    col = layout.column()
+    col.enabled = running.session_of(obj) is None
+    draw_wetting(col, obj)
+
+
+class DROPLET_PT_substrate(DropletPanel, bpy.types.Panel):
     bl_label = "Substrate"
     bl_idname = "DROPLET_PT_substrate"
+    bl_order = ORDER["physics"] + 5  # between Physics and Run
 
     def draw(self, context):
         layout = self.layout
@@ -64,3 +77,11 @@ class DROPLET_PT_substrate(bpy.types.Panel):
 
 
 CLASSES = (DROPLET_PT_substrate,)
+
+
+def register() -> None:
+    DROPLET_PT_physics.append(draw_physics_block)
+
+
+def unregister() -> None:
+    DROPLET_PT_physics.remove(draw_physics_block)

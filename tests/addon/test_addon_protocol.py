@@ -117,13 +117,15 @@ def test_csv_export_and_the_plot_image(bpy, tmp_path):
 ])
 def test_bad_volumes_are_one_line_naming_the_parameter_and_change_nothing(bpy, volumes, message):
     obj = free_droplet(bpy)
-    before = obj.droplet.state
+    before = (obj.droplet.state, obj.droplet.gravity, obj.droplet_protocol.volumes)
     if volumes == "":
         obj.droplet_protocol.count = 0
         message = "count must be an integer from 1 to 1000"
     with pytest.raises(RuntimeError, match=message):
-        bpy.ops.droplet.protocol(volumes=volumes)
-    assert obj.droplet.state == before and obj.droplet_protocol.table == ""
+        bpy.ops.droplet.protocol(volumes=volumes, gravity=2.0)
+    # a refused call changes nothing: not the state, not the settings it was given
+    assert (obj.droplet.state, obj.droplet.gravity, obj.droplet_protocol.volumes) == before
+    assert obj.droplet_protocol.table == ""
 
 
 def test_the_esc_restore_puts_back_everything_a_run_changes(bpy, addon):
