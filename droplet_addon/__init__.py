@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import handlers, operators, panel, properties, protocol, substrate
+from . import handlers, operators, panel, properties, protocol, scan, substrate
 
 _CLASSES = (*operators.CLASSES, *panel.CLASSES)
 
@@ -18,11 +18,13 @@ def register() -> None:
         bpy.utils.register_class(cls)
     substrate.register()  # after the droplet panels: theirs come below them
     protocol.register()
+    scan.register()
     handlers.register()
 
 
 def unregister() -> None:
     handlers.unregister()
+    scan.unregister()
     protocol.unregister()
     substrate.unregister()
     for cls in reversed(_CLASSES):

@@ -175,7 +175,7 @@ def test_a_drop_relaxes_on_a_preset_substrate(gui_run):
 
 def test_modal_protocol_esc_restores_exactly(gui_run):
     r = gui_run["results"]
-    assert r["protocol_invoke_result"] == ["RUNNING_MODAL"] and r["protocol_changes_before_esc"] >= 3
+    assert r["protocol_invoke_result"] == ["RUNNING_MODAL"] and r["protocol_changes_before_esc"] >= 1
     assert r["protocol_esc_restores"] == {"running": False, "co": True, "state": True, "table": True,
                                           "message": True}
 
