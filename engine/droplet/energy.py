@@ -14,7 +14,9 @@ per knot span on the NURBS itself (no mesh), with two rules:
 - the wetting term from the contact line C: -cos(theta_Y) A_sl with A_sl = 1/2 closed integral of
   (x y' - y x'), or, for a Young angle that varies over the substrate, the base integral of
   cos(theta_Y) taken radially from the base centre, whose gradient is the boundary integral
-  -closed integral of cos(theta_Y(C)) N_l (y', -x') dv.
+  -closed integral of cos(theta_Y(C)) N_l (y', -x') dv. A patterned substrate with sharp edges
+  (``engine.substrate``) gets the exact integral across its edges (``wetting.SharpWetting``),
+  a raster map (smooth) the radial rule; a uniform one the closed form of the first case.
 
 Control points are the distinct ones, shape (nu, nv, 3) (a periodic direction is folded), so the
 gradients are exact derivatives of exactly the numbers reported. One exception, on request
@@ -39,6 +41,7 @@ from .model import Droplet, Physics
 from .nodal import QuadratureGrid
 from .span_products import dense_basis
 from .volume_polynomial import VOLUME_COMPONENTS, Restored, VolumeCubic, solve_cubic_nearest
+from .wetting import SharpWetting
 
 __all__ = ["EnergyModel", "Evaluation", "VolumeCubic", "solve_cubic_nearest", "volume_points_per_span"]
 
@@ -134,6 +137,8 @@ class EnergyModel:
         self.boundary = _Boundary(droplet, exact)
         self.exact_volume_gradient = True
         self._pair_grid = None  # the area rule's nodes for the area's and the volume's adjoints, on demand
+        self._sharp_model: SharpWetting | None = None  # the exact wetting integral of sharp patterns, on demand
+        self._lofter = lofter
         self._area_args = (lofter, p, ng)
         if self.layout == "polar":  # the contact row u = 1 at the data azimuths, for per-step angles
             Bu, Bv = lofting_bases(lofter).data  # the last data row is the contact line
@@ -176,7 +181,9 @@ class EnergyModel:
         else:
             Xv, volume = restored, restored.volume
         curves = list(self.boundary.curves(P))  # the contact line's nodes, for the energy and its gradient
-        wetting, base_area = self._wetting(P, curves, physics)
+        wetting, base_area, split = self._wetting(P, curves, physics)
+        if split is not None:  # the gradient's nodes cut at the pattern's edges replace the plain ones
+            curves = split
         ev = Evaluation(float(sums[0]), volume, G * float(sums[1]), wetting, base_area, float(sums[3]))
         ev._pending = (P, physics, Xa, Aa, Xv, curves)
         if gradient:
@@ -239,22 +246,41 @@ class EnergyModel:
         _blockwise(_area_block, self.area_grid, X, A, sums, 0.0)
         return self._area_pair().pull_back(A)[1]
 
-    def _wetting(self, P: np.ndarray, curves: list, physics: Physics) -> tuple[float, float]:
-        """Wetting energy -integral(cos theta_Y dA) over the base, and the base area."""
+    def _wetting(self, P: np.ndarray, curves: list, physics: Physics) -> tuple[float, float, list | None]:
+        """Wetting energy -integral(cos theta_Y dA) over the base, the base area, and for a sharp
+        pattern the contact line's nodes cut at its edges with f folded into the weights (else None)."""
         base_area = 0.0
         for _, _, w, C, T in curves:
             base_area += 0.5 * float(np.sum(w * (C[:, 0] * T[:, 1] - C[:, 1] * T[:, 0])))
+        substrate = physics.substrate
+        if substrate is not None and not substrate.uniform:
+            if substrate.wettability.sharp and self.layout == "polar":
+                return self._sharp(P, physics, base_area)
+            return -self._base_integral(P, physics), base_area, None
         if physics.young_angle_field is not None:
-            return -self._base_integral(P, physics), base_area
-        return -float(np.cos(np.radians(physics.young_angle))) * base_area, base_area
+            return -self._base_integral(P, physics), base_area, None
+        if substrate is not None:
+            return -float(np.cos(np.radians(substrate.background.get(physics.wetting_kind)))) * base_area, base_area, None
+        return -float(np.cos(np.radians(physics.young_angle))) * base_area, base_area, None
+
+    def _sharp(self, P: np.ndarray, physics: Physics, base_area: float) -> tuple[float, float, list]:
+        """The exact wetting term of a sharp pattern (``wetting.SharpWetting``) and its gradient nodes."""
+        if self._sharp_model is None:
+            self._sharp_model = SharpWetting(self._lofter)
+        nu, nv = self.shape
+        line = P.reshape(nu, nv, 3)[-1]
+        f = physics.cos_theta
+        total, (B, wf, T) = self._sharp_model.integral(line, physics.substrate.wettability.patches, f)
+        index = np.ravel_multi_index((np.full(nv, nu - 1), np.arange(nv)), (nu, nv))
+        return -total, base_area, [(index, B, wf, None, T, True)]
 
     def _wetting_gradient(self, P: np.ndarray, curves: list, physics: Physics) -> np.ndarray:
         """d/dP_l of -integral over the base of f = -closed integral f(C) N_l (y', -x') dv, f = cos theta_Y."""
         grad = np.zeros(P.shape)
         flat = grad.reshape(-1, 3)
-        for index, B, w, C, T in curves:
-            wf = w * physics.cos_young(C[:, 0], C[:, 1])
-            flux = np.zeros((len(C), 3))  # w f (y', -x', 0)
+        for index, B, w, C, T, *folded in curves:
+            wf = w if folded else w * physics.cos_theta(C[:, 0], C[:, 1])
+            flux = np.zeros((len(T), 3))  # w f (y', -x', 0)
             np.multiply(T[:, 1], wf, out=flux[:, 0])
             np.multiply(T[:, 0], -wf, out=flux[:, 1])
             flat[index] -= B[0].T @ flux  # a piece's indices are distinct; corners get two pieces in turn
@@ -273,7 +299,7 @@ class EnergyModel:
         jac = R[:, 0] * T[:, 1] - R[:, 1] * T[:, 0]
         X = c[0] + t[:, None] * R[None, :, 0]
         Y = c[1] + t[:, None] * R[None, :, 1]
-        f = physics.cos_young(X, Y)
+        f = physics.cos_theta(X, Y)
         return float(np.sum((wt * t)[:, None] * f * (w * jac)[None, :]))
 
     def volume_gradient(self, P: np.ndarray) -> np.ndarray:

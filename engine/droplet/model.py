@@ -43,6 +43,7 @@ class Physics:
     gravity: float = 0.0
     young_angle_field: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
     substrate: Substrate | None = None
+    wetting_kind: str = "young"
 
     def __post_init__(self):
         check_choice(self.contact_line, "contact_line", CONTACT_LINES)
@@ -58,6 +59,7 @@ class Physics:
             raise ValueError("young_angle_field must be a function (x, y) -> Young angle in degrees")
         if self.substrate is not None and not isinstance(self.substrate, Substrate):
             raise ValueError("substrate must be an engine.substrate.Substrate (see load_substrate)")
+        check_choice(self.wetting_kind, "wetting_kind", ("young", "advancing", "receding"))
         if self.substrate is not None and self.young_angle_field is not None:
             raise ValueError("give a substrate or a young_angle_field, not both")
 
@@ -81,6 +83,13 @@ class Physics:
         if not np.all(np.isfinite(deg)) or deg.min() < lo or deg.max() > hi:
             raise ValueError(f"young_angle_field must return angles in [{lo}, {hi}] degrees")
         return np.cos(np.radians(np.broadcast_to(deg, np.shape(x))))
+
+    def cos_theta(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """cos of the angle the wetting energy uses at (x, y): the Young angle, or while a hysteresis
+        protocol moves the line, the advancing or receding one (``wetting_kind``)."""
+        if self.substrate is None:
+            return self.cos_young(x, y)
+        return np.cos(np.radians(self.substrate.angle(self.wetting_kind, x, y)))
 
     def with_(self, **changes) -> "Physics":
         return replace(self, **changes)

@@ -194,7 +194,8 @@ class EquilibriumSolver(Stepper):
             self._finish(False, self._below_message())
         elif status == "stuck":
             hint = ("; a Young angle field with jumps makes the energy non-smooth: smooth its steps (e.g. tanh "
-                    "over a few grid spacings)") if physics.young_angle_field is not None else ""
+                    "over a few grid spacings), or give it as a substrate with sharp patches (exact across "
+                    "edges)") if physics.young_angle_field is not None else ""
             self._finish(residual < 1e3 * self.tol,
                          f"stopped: no energy decrease along the search direction (residual {residual:.1e}){hint}")
         elif status == "stepped":
@@ -388,8 +389,10 @@ class EquilibriumSolver(Stepper):
         physics = self.state.physics
         if physics.pinned or self.state.layout != "polar":
             return 0.0
+        if physics.substrate is not None and physics.substrate.wettability.sharp and physics.patterned:
+            return 0.0  # a line resting on a step edge takes any angle between its sides' (Gibbs)
         line = self.state.points[-1]
-        young = np.degrees(np.arccos(np.clip(physics.cos_young(line[:, 0], line[:, 1]), -1.0, 1.0)))
+        young = np.degrees(np.arccos(np.clip(physics.cos_theta(line[:, 0], line[:, 1]), -1.0, 1.0)))
         return float(np.abs(np.degrees(self._contact_angles()) - young).max())
 
     def _energy_volume(self) -> tuple[float, float]:

@@ -1,0 +1,218 @@
+"""Exact integrals of a piecewise-constant function over a region bounded by a smooth closed curve.
+
+For f constant on regions with straight or circular boundaries, Green's theorem splits the
+integral over the base B (bounded by the counter-clockwise contact curve C) into
+
+    integral_B f dA = closed integral_C f(C) x dy  +  sum over boundary pieces e inside B of
+                      (f_left(e) - f_right(e)) integral_e x dy,
+
+where each region boundary is cut at its crossings with C and with the other boundaries (where
+the values on its sides may change), and ``f_left``/``f_right`` are the values on its two sides
+(taken just off its midpoint, so the painting order of overlapping patches is respected and a
+boundary painted over contributes nothing). Along C, f is constant between consecutive
+crossings, so a Gauss-Legendre rule per sub-interval integrates the polynomial x y' exactly;
+integral_e x dy of a segment or a circular arc is a closed form. This module holds the boundary
+geometry: the edges in a box, their crossings with a sampled curve, and the edge sum.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .patches import Patch
+
+
+@dataclass
+class Edges:
+    """Region boundaries near the base: segments (ns, 4) (x0, y0, x1, y1) and circles (nc, 3) (cx, cy, r),
+    with the patch each came from (to test crossings between boundaries that may cross)."""
+    segments: np.ndarray
+    circles: np.ndarray
+    segment_owner: np.ndarray
+    circle_owner: np.ndarray
+    crossing_owners: frozenset  # owners whose own edges cross each other (the checkerboard's lines)
+
+    @property
+    def empty(self) -> bool:
+        return not len(self.segments) and not len(self.circles)
+
+
+def collect_edges(patches: tuple[Patch, ...], box) -> Edges:
+    """The sharp patches' edges that meet ``box`` [x0, x1, y0, y1]; coincident circles kept once."""
+    x0, x1, y0, y1 = box
+    segs, circs, so, co, crossing = [np.zeros((0, 4))], [np.zeros((0, 3))], [np.zeros(0, int)], [np.zeros(0, int)], set()
+    for k, patch in enumerate(patches):
+        s, c = patch.edges(box)
+        if len(s):
+            keep = ((np.minimum(s[:, 0], s[:, 2]) <= x1) & (np.maximum(s[:, 0], s[:, 2]) >= x0)
+                    & (np.minimum(s[:, 1], s[:, 3]) <= y1) & (np.maximum(s[:, 1], s[:, 3]) >= y0))
+            s = s[keep]
+        if len(c):
+            keep = ((c[:, 0] - c[:, 2] <= x1) & (c[:, 0] + c[:, 2] >= x0)
+                    & (c[:, 1] - c[:, 2] <= y1) & (c[:, 1] + c[:, 2] >= y0))
+            c = c[keep]
+        segs.append(s)
+        circs.append(c)
+        so.append(np.full(len(s), k))
+        co.append(np.full(len(c), k))
+        if patch.shape == "checkerboard":
+            crossing.add(k)
+    circles = np.vstack(circs)
+    circle_owner = np.concatenate(co)
+    if len(circles) > 1:  # a ring's inner circle on a disk's edge: one boundary, counted once
+        _, first = np.unique(np.round(circles, 12), axis=0, return_index=True)
+        first = np.sort(first)
+        circles, circle_owner = circles[first], circle_owner[first]
+    return Edges(np.vstack(segs), circles, np.concatenate(so), circle_owner, frozenset(crossing))
+
+
+def segment_levels(edges: Edges, C: np.ndarray) -> np.ndarray:
+    """Signed distances-like levels g (ns, N) of points C (N, 2) to the segments' lines: n . (C - a)."""
+    S = edges.segments
+    d = S[:, 2:] - S[:, :2]
+    n = np.stack([-d[:, 1], d[:, 0]], axis=1)
+    return n @ C.T - np.sum(n * S[:, :2], axis=1)[:, None]
+
+
+def circle_levels(edges: Edges, C: np.ndarray) -> np.ndarray:
+    """|C - c|^2 - r^2 (nc, N)."""
+    K = edges.circles
+    dx = C[None, :, 0] - K[:, 0, None]
+    dy = C[None, :, 1] - K[:, 1, None]
+    return dx * dx + dy * dy - (K[:, 2] ** 2)[:, None]
+
+
+def segment_position(edges: Edges, which: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """Parameter t in [0, 1] along segment ``which`` of points P (k, 2)."""
+    S = edges.segments[which]
+    d = S[:, 2:] - S[:, :2]
+    return np.sum((P - S[:, :2]) * d, axis=1) / np.sum(d * d, axis=1)
+
+
+def circle_position(edges: Edges, which: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """Polar angle in [0, 2 pi) of points P around circle ``which``'s centre."""
+    K = edges.circles[which]
+    return np.mod(np.arctan2(P[:, 1] - K[:, 1], P[:, 0] - K[:, 0]), 2 * np.pi)
+
+
+def mutual_splits(edges: Edges) -> tuple[list, list]:
+    """Where the boundaries cross each other (between different patches, and within a patch whose
+    own edges cross): per segment its parameters t, per circle its angles, as lists of arrays."""
+    S, K = edges.segments, edges.circles
+    seg_t = [[] for _ in range(len(S))]
+    circ_phi = [[] for _ in range(len(K))]
+    so, co, cross = edges.segment_owner, edges.circle_owner, edges.crossing_owners
+    if len(S) > 1:
+        i, j = np.triu_indices(len(S), 1)
+        mask = (so[i] != so[j]) | np.isin(so[i], list(cross)) if cross else so[i] != so[j]
+        i, j = i[mask], j[mask]
+        if len(i):
+            a, b = S[i, :2], S[j, :2]
+            da, db = S[i, 2:] - a, S[j, 2:] - b
+            den = da[:, 0] * db[:, 1] - da[:, 1] * db[:, 0]
+            ok = np.abs(den) > 1e-300
+            w = b - a
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = (w[:, 0] * db[:, 1] - w[:, 1] * db[:, 0]) / den
+                s = (w[:, 0] * da[:, 1] - w[:, 1] * da[:, 0]) / den
+            hit = ok & (t > 0) & (t < 1) & (s > 0) & (s < 1)
+            for k in np.flatnonzero(hit):
+                seg_t[i[k]].append(t[k])
+                seg_t[j[k]].append(s[k])
+    if len(S) and len(K):
+        i, j = np.meshgrid(np.arange(len(S)), np.arange(len(K)), indexing="ij")
+        i, j = i.ravel(), j.ravel()
+        keep = so[i] != co[j]
+        i, j = i[keep], j[keep]
+        a, d = S[i, :2], S[i, 2:] - S[i, :2]
+        f = a - K[j, :2]
+        A, B, Cc = np.sum(d * d, 1), 2 * np.sum(f * d, 1), np.sum(f * f, 1) - K[j, 2] ** 2
+        disc = B * B - 4 * A * Cc
+        for sign in (-1.0, 1.0):
+            with np.errstate(invalid="ignore"):
+                t = (-B + sign * np.sqrt(np.maximum(disc, 0))) / (2 * A)
+            hit = (disc > 0) & (t > 0) & (t < 1)
+            for k in np.flatnonzero(hit):
+                seg_t[i[k]].append(t[k])
+                P = a[k] + t[k] * d[k]
+                circ_phi[j[k]].append(float(np.mod(np.arctan2(P[1] - K[j[k], 1], P[0] - K[j[k], 0]), 2 * np.pi)))
+    if len(K) > 1:
+        i, j = np.triu_indices(len(K), 1)
+        keep = co[i] != co[j]
+        for a, b in zip(i[keep], j[keep]):
+            (x0, y0, r0), (x1, y1, r1) = K[a], K[b]
+            dist = np.hypot(x1 - x0, y1 - y0)
+            if dist <= abs(r0 - r1) or dist >= r0 + r1 or dist == 0:
+                continue
+            along = (r0 * r0 - r1 * r1 + dist * dist) / (2 * dist)
+            h = np.sqrt(max(r0 * r0 - along * along, 0.0))
+            mx, my = x0 + along * (x1 - x0) / dist, y0 + along * (y1 - y0) / dist
+            for sgn in (-1, 1):
+                px, py = mx + sgn * h * (y1 - y0) / dist, my - sgn * h * (x1 - x0) / dist
+                circ_phi[a].append(float(np.mod(np.arctan2(py - y0, px - x0), 2 * np.pi)))
+                circ_phi[b].append(float(np.mod(np.arctan2(py - y1, px - x1), 2 * np.pi)))
+    return seg_t, circ_phi
+
+
+def point_in_closed_curve(Q: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Even-odd test of points Q (k, 2) against a closed polygon (N, 2) (a fine sampling of C)."""
+    if not len(Q):
+        return np.zeros(0, dtype=bool)
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    y = Q[:, 1, None]
+    crosses = (a[None, :, 1] > y) != (b[None, :, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xc = a[None, :, 0] + (y - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (b[None, :, 1] - a[None, :, 1])
+    return (np.count_nonzero(crosses & (Q[:, 0, None] < xc), axis=1) % 2) == 1
+
+
+def edge_sum(edges: Edges, seg_cuts: list, circ_cuts: list, f, polygon: np.ndarray, scale: float) -> float:
+    """sum over boundary pieces inside the curve (sampled as ``polygon``) of (f_left - f_right) * integral x dy.
+
+    ``seg_cuts[i]``: parameters where segment i is cut; ``circ_cuts[j]``: angles where circle j is cut.
+    ``f(x, y)``: the piecewise-constant function (vectorised). ``scale``: the base's size (offsets).
+    """
+    eps = 1e-9 * scale
+    total = 0.0
+    S, K = edges.segments, edges.circles
+    if len(S):
+        rows, lo, hi = [], [], []
+        for i, cuts in enumerate(seg_cuts):
+            t = np.unique(np.clip(np.concatenate([[0.0, 1.0], np.asarray(cuts, float)]), 0.0, 1.0))
+            rows.append(np.full(len(t) - 1, i))
+            lo.append(t[:-1])
+            hi.append(t[1:])
+        rows, lo, hi = np.concatenate(rows), np.concatenate(lo), np.concatenate(hi)
+        a, d = S[rows, :2], S[rows, 2:] - S[rows, :2]
+        p0, p1 = a + lo[:, None] * d, a + hi[:, None] * d
+        mid = 0.5 * (p0 + p1)
+        inside = point_in_closed_curve(mid, polygon)
+        if np.any(inside):
+            mid, d, p0, p1 = mid[inside], d[inside], p0[inside], p1[inside]
+            left = np.stack([-d[:, 1], d[:, 0]], axis=1)
+            left *= (eps / np.hypot(left[:, 0], left[:, 1]))[:, None]
+            jump = f(mid[:, 0] + left[:, 0], mid[:, 1] + left[:, 1]) - f(mid[:, 0] - left[:, 0], mid[:, 1] - left[:, 1])
+            total += float(np.sum(jump * 0.5 * (p0[:, 0] + p1[:, 0]) * (p1[:, 1] - p0[:, 1])))
+    if len(K):
+        rows, lo, hi = [], [], []
+        for j, cuts in enumerate(circ_cuts):
+            phi = np.unique(np.mod(np.asarray(cuts, float), 2 * np.pi))
+            if len(phi) == 0:
+                phi = np.array([0.0])
+            rows.append(np.full(len(phi), j))
+            lo.append(phi)
+            hi.append(np.append(phi[1:], phi[0] + 2 * np.pi))
+        rows, lo, hi = np.concatenate(rows), np.concatenate(lo), np.concatenate(hi)
+        cx, cy, r = K[rows, 0], K[rows, 1], K[rows, 2]
+        m = 0.5 * (lo + hi)
+        mid = np.stack([cx + r * np.cos(m), cy + r * np.sin(m)], axis=1)
+        inside = point_in_closed_curve(mid, polygon)
+        if np.any(inside):
+            cx, cy, r, lo, hi, m = cx[inside], cy[inside], r[inside], lo[inside], hi[inside], m[inside]
+            inner = np.stack([-np.cos(m), -np.sin(m)], axis=1) * eps  # left of a counter-clockwise circle
+            mx, my = cx + r * np.cos(m), cy + r * np.sin(m)
+            jump = f(mx + inner[:, 0], my + inner[:, 1]) - f(mx - inner[:, 0], my - inner[:, 1])
+            xdy = cx * r * (np.sin(hi) - np.sin(lo)) + r * r * (0.5 * (hi - lo) + 0.25 * (np.sin(2 * hi) - np.sin(2 * lo)))
+            total += float(np.sum(jump * xdy))
+    return total
