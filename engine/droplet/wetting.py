@@ -58,9 +58,26 @@ class SharpWetting:
         self.power = np.einsum("ik,skn->sin", vinv, values).reshape(-1, self.nv)  # (S (p + 1), nv)
         x, w = np.polynomial.legendre.leggauss(max(self.p, 2))
         self.gx, self.gw = 0.5 * (x + 1.0), 0.5 * w
+        self._edge_cache = None
 
     def _basis(self, v: np.ndarray, order: int) -> np.ndarray:
         return basis_matrices(self.p, self.knots, np.clip(v, self.lo, self.hi), order, fold=self.nv)
+
+    def _power_basis(self, v: np.ndarray, order: int) -> np.ndarray:
+        """Basis values (and first derivatives) (order + 1, q, nv) at v from the spans' power forms
+        (cheaper than the general evaluation; v inside the domain)."""
+        p = self.p
+        span = np.clip(np.searchsorted(self.breaks, v, side="right") - 1, 0, len(self.breaks) - 2)
+        h = self.breaks[span + 1] - self.breaks[span]
+        s = (v - self.breaks[span]) / h
+        powers = s[:, None] ** np.arange(p + 1)
+        R = self.power.reshape(-1, p + 1, self.nv)[span]  # (q, p + 1, nv)
+        out = [np.einsum("qi,qin->qn", powers, R)]
+        if order:
+            d = np.zeros_like(powers)
+            d[:, 1:] = powers[:, :-1] * np.arange(1, p + 1)
+            out.append(np.einsum("qi,qin->qn", d, R) / h[:, None])
+        return np.stack(out)
 
     def integral(self, line: np.ndarray, patches: tuple, f) -> tuple[float, tuple]:
         """(integral of f over the base, gradient data (B (2, q, nv), w f (q,), tangents (q, 2))).
@@ -71,13 +88,10 @@ class SharpWetting:
         Cs = self.Bs @ L
         lo, hi = Cs.min(axis=0), Cs.max(axis=0)
         size = float(max(hi - lo))
-        pad = 1e-6 * size
-        box = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
-        edges = collect_edges(patches, box)
+        edges, mutual = self._edges(patches, lo, hi, size)
         cuts_v = np.zeros(0)
-        seg_cuts, circ_cuts = ([[] for _ in range(len(edges.segments))], [[] for _ in range(len(edges.circles))])
+        seg_cuts, circ_cuts = ([list(t) for t in mutual[0]], [list(t) for t in mutual[1]])
         if not edges.empty:
-            seg_cuts, circ_cuts = mutual_splits(edges)
             cuts_v = []
             for kind in ("segment", "circle"):
                 v, which, P = self._crossings(L, Cs, edges, kind)
@@ -100,15 +114,29 @@ class SharpWetting:
         a, b = a[keep], b[keep]
         nodes = (a[:, None] + (b - a)[:, None] * self.gx).ravel()
         weights = ((b - a)[:, None] * self.gw).ravel()
-        mids = self._basis(0.5 * (a + b), 0)[0] @ L
+        mids = self._power_basis(0.5 * (a + b), 0)[0] @ L
         fm = np.asarray(f(mids[:, 0], mids[:, 1]), float)
-        B = self._basis(nodes, 1)
+        B = self._power_basis(nodes, 1)
         C, T = B[0] @ L, B[1] @ L
         wf = weights * np.repeat(fm, len(self.gx))
         total = float(np.sum(wf * C[:, 0] * T[:, 1]))
         if not edges.empty:
             total += edge_sum(edges, seg_cuts, circ_cuts, f, Cs, max(size, 1e-300))
         return total, (B, wf, T)
+
+    def _edges(self, patches: tuple, lo: np.ndarray, hi: np.ndarray, size: float):
+        """The edges near the base and their mutual cuts, kept while the base stays inside the box
+        they were collected for (the base's box grown by a quarter of its size): a solver's steps
+        move the line little, and edges the base does not reach add nothing to the sum."""
+        cached = self._edge_cache
+        if (cached is not None and cached[0] is patches and np.all(lo >= cached[1][0]) and np.all(hi <= cached[1][1])):
+            return cached[2], cached[3]
+        pad = 0.25 * size + 1e-12
+        box = (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad)
+        edges = collect_edges(patches, box)
+        mutual = mutual_splits(edges)
+        self._edge_cache = (patches, (lo - pad, hi + pad), edges, mutual)
+        return edges, mutual
 
     def _crossings(self, L: np.ndarray, Cs: np.ndarray, edges, kind: str):
         """Parameters v where C crosses the edges' lines or circles, which edge, and the points.

@@ -1,0 +1,116 @@
+"""The exact wetting integral across sharp edges, against references written here.
+
+- two circles: the wetted area of a disk patch inside a nearly circular base is the lens area of
+  two circles (closed form), up to the spline base's own deviation from a circle;
+- a mixed pattern (every sharp shape, overlapping, in painting order) against a scan-line
+  quadrature of the point queries over a fine polygon of the contact curve;
+- the gradient against central differences of the energy (exact energy, exact gradient);
+- a uniform substrate object gives exactly the numbers of the plain Young angle.
+"""
+import numpy as np
+import pytest
+
+from engine.droplet import bump_perturbation, spherical_cap
+from engine.droplet.energy import EnergyModel
+from engine.substrate import substrate_from_dict, uniform_substrate
+
+MIXED = {"young_angle": 120, "patches": [
+    {"shape": "disk", "center": [0.3, 0.1], "radius": 0.8, "young_angle": 60},
+    {"shape": "ring", "center": [0.3, 0.1], "inner_radius": 0.8, "outer_radius": 0.95, "young_angle": 100},
+    {"shape": "polygon", "vertices": [[-1, -0.2], [0.2, -0.9], [0.5, 0.4]], "young_angle": 30},
+    {"shape": "stripes", "width": 0.2, "period": 0.7, "angle_deg": 30, "young_angle": 90},
+    {"shape": "checkerboard", "period": 0.6, "young_angle": 75},
+    {"shape": "pillars", "side": 0.12, "pitch": 0.3, "young_angle": 150}]}
+
+
+def lens_area(r1, r2, d):
+    """Area of the intersection of circles of radii r1, r2 whose centres are d apart."""
+    if d >= r1 + r2:
+        return 0.0
+    if d <= abs(r1 - r2):
+        return np.pi * min(r1, r2) ** 2
+    a1 = r1 * r1 * np.arccos((d * d + r1 * r1 - r2 * r2) / (2 * d * r1))
+    a2 = r2 * r2 * np.arccos((d * d + r2 * r2 - r1 * r1) / (2 * d * r2))
+    return a1 + a2 - 0.5 * np.sqrt((-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2))
+
+
+def contact_polygon(drop, count=6000):
+    s = drop.surface
+    v = np.linspace(*s.domain_v, count + 1)[:-1]
+    return s.evaluate(np.full_like(v, s.domain_u[1]), v)[:, :2]
+
+
+def scanline_integral(f, polygon, lines=1500, per_line=3000, turn=0.1):
+    """integral of f over the polygon: midpoint rule in y, and along each line the polygon's
+    chords (even-odd crossings) sampled by a midpoint rule in x. The lines run at ``turn``
+    radians to the x axis, so that no pattern edge lies along one (a line on an edge is biased)."""
+    c, s = np.cos(turn), np.sin(turn)
+    polygon = polygon @ np.array([[c, -s], [s, c]])  # coordinates in the turned frame
+    f_frame = f
+    f = lambda x, y: f_frame(c * x - s * y, s * x + c * y)
+    y0, y1 = polygon[:, 1].min(), polygon[:, 1].max()
+    hy = (y1 - y0) / lines
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    total = 0.0
+    for y in y0 + hy * (np.arange(lines) + 0.5):
+        crosses = (a[:, 1] > y) != (b[:, 1] > y)
+        xa, ya, xb, yb = a[crosses, 0], a[crosses, 1], b[crosses, 0], b[crosses, 1]
+        xs = np.sort(xa + (y - ya) * (xb - xa) / (yb - ya))
+        for lo, hi in zip(xs[::2], xs[1::2]):
+            n = max(2, int(per_line * (hi - lo) / (polygon[:, 0].max() - polygon[:, 0].min())))
+            x = lo + (hi - lo) * (np.arange(n) + 0.5) / n
+            total += np.sum(f(x, np.full_like(x, y))) * (hi - lo) / n * hy
+    return total
+
+
+def test_disk_patch_against_the_lens_of_two_circles():
+    drop = spherical_cap(32, base_radius=1.0, contact_angle=70.0, contact_line="free")
+    theta_in, theta_out = 40.0, 110.0
+    for center, radius in (((0.4, 0.3), 0.7), ((0.0, 0.0), 0.5), ((1.5, 0.0), 0.8), ((5.0, 0.0), 1.0)):
+        s = substrate_from_dict({"young_angle": theta_out, "patches": [
+            {"shape": "disk", "center": list(center), "radius": radius, "young_angle": theta_in}]})
+        ev = EnergyModel(drop).evaluate(drop.control_points, drop.physics.with_(substrate=s), gradient=False)
+        lens = lens_area(1.0, radius, np.hypot(*center))
+        ref = np.cos(np.radians(theta_in)) * lens + np.cos(np.radians(theta_out)) * (ev.base_area - lens)
+        # the 32 x 32 spline base is a circle to ~3e-6 in radius: that, not the integral, sets the tolerance
+        assert -ev.wetting_term == pytest.approx(ref, abs=1e-5), (center, radius)
+
+
+def test_mixed_pattern_against_scan_lines():
+    s = substrate_from_dict(MIXED)
+    drop = bump_perturbation(spherical_cap(16, volume=1.0, base_radius=1.0, contact_line="free"), 0.1, 0.4)
+    P = drop.control_points
+    ev = EnergyModel(drop).evaluate(P, drop.physics.with_(substrate=s), gradient=False)
+    ref = scanline_integral(lambda x, y: np.cos(np.radians(s.young_angle(x, y))), contact_polygon(drop), 1000, 2000)
+    assert -ev.wetting_term == pytest.approx(ref, abs=1e-4)  # the scan lines' own error: ~1e-5
+    assert np.cos(np.radians(120)) * ev.base_area != pytest.approx(ref, abs=3e-2)  # the pattern matters
+
+
+@pytest.mark.parametrize("pattern", [MIXED, {"young_angle": 110, "patches": [
+    {"shape": "polygon", "vertices": [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]], "young_angle": 20}]}])
+def test_gradient_matches_central_differences(pattern):
+    s = substrate_from_dict(pattern)
+    drop = bump_perturbation(spherical_cap(12, volume=1.0, base_radius=0.8, contact_line="free"), 0.1, 0.4)
+    physics = drop.physics.with_(substrate=s)
+    model = EnergyModel(drop)
+    P = drop.control_points
+    ev = model.evaluate(P, physics)
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        D = rng.standard_normal(P.shape)
+        D[..., 2] = 0.0
+        D[:-1] = 0.0  # the contact row: where the pattern acts
+        h = 1e-6
+        e = lambda Q: model.evaluate(Q, physics, gradient=False).energy
+        fd = (e(P + h * D) - e(P - h * D)) / (2 * h)
+        assert np.sum(ev.grad_energy * D) == pytest.approx(fd, rel=1e-6, abs=1e-8)
+
+
+def test_uniform_substrate_equals_the_young_angle():
+    drop = bump_perturbation(spherical_cap(12, volume=1.0, contact_line="free", young_angle=70.0), 0.1, 0.4)
+    model = EnergyModel(drop)
+    P = drop.control_points
+    a = model.evaluate(P, drop.physics)
+    b = model.evaluate(P, drop.physics.with_(substrate=uniform_substrate(70.0)))
+    assert a.energy == b.energy
+    assert np.array_equal(a.grad_energy, b.grad_energy)
