@@ -17,7 +17,8 @@ any exception is printed (a traceback in the log fails the test) and recorded.
    stepping again gives the same result up to rounding (no stale cache);
 6. a second run, cancelled with a right-click, restores too;
 7. a drop relaxed on a preset substrate (a wettable disk on a repellent plane), screenshot;
-8. a modal protocol cancelled with Esc restores exactly.
+8. a modal protocol cancelled with Esc restores exactly; a protocol run from a key press (F7)
+   is undone by Ctrl+Z.
 """
 import json
 import math
@@ -429,6 +430,39 @@ def step_machine():
             "state": obj.droplet.state == b["state"], "table": obj.droplet_protocol.table == b["table"],
             "message": obj.droplet.message == b["message"]}
         results["phases"].append("protocol esc checked")
+        state["phase"] = "undo_protocol"
+        return 0.2
+    if phase == "undo_protocol":  # a protocol from a key press (F7) finishes, then Ctrl+Z undoes it
+        obj = bpy.data.objects["Droplet"]
+        keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
+        item = keymap.keymap_items.new("droplet.protocol", "F7", "PRESS")
+        item.properties.volumes = "2.0944,2.4"
+        with override():
+            bpy.ops.ed.undo_push(message="before the protocol")
+        state["undo4"] = (obj.droplet.state, obj.droplet_protocol.table)
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        xdo("key", "F7")
+        state["phase"] = "undo_protocol_wait"
+        state["t_key"] = time.time()
+        return 0.5
+    if phase == "undo_protocol_wait":
+        obj = bpy.data.objects["Droplet"]
+        if (running() or not obj.droplet_protocol.table) and time.time() - state["t_key"] < 60:
+            return 0.3
+        results["key_protocol_ran"] = bool(obj.droplet_protocol.table) and obj.droplet.state != state["undo4"][0]
+        results["key_protocol_keys"] = len(obj.data.shape_keys.key_blocks) if obj.data.shape_keys else 0
+        xdo("key", "ctrl+z")
+        state["phase"] = "undo_protocol_check"
+        state["t_key"] = time.time()
+        return 0.5
+    if phase == "undo_protocol_check":
+        obj = bpy.data.objects.get("Droplet")
+        if (obj is None or obj.droplet.state != state["undo4"][0]) and time.time() - state["t_key"] < 5:
+            return 0.2
+        results["undo_protocol_restores"] = obj is not None and obj.droplet.state == state["undo4"][0] \
+            and obj.droplet_protocol.table == state["undo4"][1]
+        results["phases"].append("protocol undo checked")
         finish(True)
         return None
     raise RuntimeError(f"unknown phase {phase}")

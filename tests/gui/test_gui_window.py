@@ -180,6 +180,12 @@ def test_modal_protocol_esc_restores_exactly(gui_run):
                                           "message": True}
 
 
+def test_a_protocol_from_a_key_press_is_undone(gui_run):
+    r = gui_run["results"]
+    assert r["key_protocol_ran"] and r["key_protocol_keys"] == 2
+    assert r["undo_protocol_restores"]
+
+
 def test_the_example_runs_under_the_blender_binary(gui_run, tmp_path):
     """`blender -b -P examples/relax_droplet.py -- ...` with the add-on the window test installed."""
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(gui_run["work"] / "profile"))
