@@ -156,6 +156,8 @@ def step_machine():
         bpy.types.DROPLET_PT_create.append(_mark("create"))
         keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
         keymap.keymap_items.new("droplet.step", "F5", "PRESS")  # a real key event runs an operator
+        item = keymap.keymap_items.new("droplet.protocol", "F7", "PRESS")  # and a protocol (phase 8)
+        item.properties.volumes = "2.0944,2.4"
         bpy.types.DROPLET_PT_run.append(_mark("run"))
         with override():
             bpy.ops.object.select_all(action="SELECT")
@@ -434,9 +436,6 @@ def step_machine():
         return 0.2
     if phase == "undo_protocol":  # a protocol from a key press (F7) finishes, then Ctrl+Z undoes it
         obj = bpy.data.objects["Droplet"]
-        keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
-        item = keymap.keymap_items.new("droplet.protocol", "F7", "PRESS")
-        item.properties.volumes = "2.0944,2.4"
         with override():
             bpy.ops.ed.undo_push(message="before the protocol")
         state["undo4"] = (obj.droplet.state, obj.droplet_protocol.table)
