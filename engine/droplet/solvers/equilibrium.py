@@ -69,7 +69,7 @@ class EquilibriumSolver(Stepper):
     method = "default"
 
     def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7, memory: int = 10,
-                 points_per_span: int | None = None):
+                 points_per_span: int | None = None, pinned_points: np.ndarray | None = None):
         if droplet.layout == "square" and not droplet.physics.pinned:
             raise ValueError("contact_line: a free contact line needs the polar grid (shape 'cap'); the square "
                              "grid's four corners would stay on the line as singular points")
@@ -91,10 +91,30 @@ class EquilibriumSolver(Stepper):
         self._floor: float | None = None  # the residual the area rule's gradient error alone would leave
         self._pair: tuple | None = None  # (s, g_old, a_old, lam) of an accepted step whose gradient is deferred
         self._line = droplet.points[droplet.contact_mask] if droplet.physics.pinned else None
+        self._free = None  # per unknown 1 (moves) or 0 (a pinned contact-line control point), or None
+        if pinned_points is not None:
+            self._pin_points(droplet, pinned_points)
         self._adopt(droplet)
         self._restore_volume()
         self._start_dips = self.eval.lowest_z < -_BELOW_FRACTION * self.spacing  # below the substrate already
         self.start = self._record(float("nan"))
+
+    def _pin_points(self, droplet: Droplet, pinned_points) -> None:
+        """Hold the contact-line control points ``pinned_points`` (bool, one per azimuth column of a
+        polar grid's free line) where they are: their unknowns are masked out of the gradients and
+        the metric (``_MaskedMetric``), so the iteration runs in the subspace of the others. The
+        grid is then not resampled (that would move the pinned points along the line)."""
+        from ..dofs import unknown_numbers
+        m, n = droplet.shape
+        pinned = np.asarray(pinned_points, dtype=bool)
+        if droplet.layout != "polar" or droplet.physics.pinned or pinned.shape != (n,):
+            raise ValueError(f"pinned_points: one flag per azimuth ({n}) of a polar grid with a free line")
+        numbers = unknown_numbers(m, n, True, False)
+        free = np.ones(int(numbers.max()) + 1)
+        free[numbers[-1, pinned, 0]] = 0.0
+        self._free = free
+        self._resample_quality = np.inf
+        self._final_resamples = _FINAL_RESAMPLES
 
     # -------------------------------------------------------------- state
     def _adopt(self, droplet: Droplet) -> None:
@@ -125,6 +145,8 @@ class EquilibriumSolver(Stepper):
             if self._assembler is None or not self._assembler.fits(self.state, self.dofs):
                 self._assembler = MetricAssembler(self.state, self.dofs)
             self.metric = Metric(self._assembler.assemble(self.state, self.dofs))
+            if self._free is not None:
+                self.metric = _MaskedMetric(self.metric, self._free)
             self._metric_age = 0
         self.w = np.zeros(self.dofs.size)
         self._pair = None  # the memory restarts: a deferred step's pair is not needed
@@ -138,6 +160,8 @@ class EquilibriumSolver(Stepper):
         else:  # new points (adopted), or the area rule's gradient: the exact one for the restoring motion
             grad_volume = self.model.volume_gradient(self.P)
         a = self.dofs.pull_back(grad_volume)
+        if self._free is not None:
+            a = a * self._free
         self.h = self.metric.solve(a)  # volume-restoring motion: the metric gradient of V
         self.D = self.dofs.displacement(self.h, self.P.shape)
         self.volume_D = self.model.volume_along(self.D)
@@ -304,6 +328,8 @@ class EquilibriumSolver(Stepper):
         curvature pair of the Lagrangian at the step's pressure, y = dg - lam da."""
         ev = self.model.add_gradient(self.eval)
         g, a = self.dofs.pull_back(ev.grad_energy), self.dofs.pull_back(ev.grad_volume)
+        if self._free is not None:  # pinned contact points: the iteration lives in the others' subspace
+            g, a = g * self._free, a * self._free
         if self._pair is not None:
             s, g_old, a_old, lam = self._pair
             self._pair = None
@@ -387,8 +413,8 @@ class EquilibriumSolver(Stepper):
         discretisation - a contact line that collapsed to a point or folded under the drop.
         """
         physics = self.state.physics
-        if physics.pinned or self.state.layout != "polar":
-            return 0.0
+        if physics.pinned or self.state.layout != "polar" or self._free is not None:
+            return 0.0  # pinned points take whatever angle the volume gives them
         if physics.substrate is not None and physics.substrate.wettability.sharp and physics.patterned:
             return 0.0  # a line resting on a step edge takes any angle between its sides' (Gibbs)
         line = self.state.points[-1]
@@ -402,6 +428,18 @@ class EquilibriumSolver(Stepper):
         if self.state.layout == "polar":
             return self.model.contact_angles(self.P)
         return super()._contact_angles()
+
+
+class _MaskedMetric:
+    """K^-1 restricted to the moving unknowns: solve(x) = F K^-1 (F x), F = diag(free). Positive
+    semi-definite, zero on the pinned unknowns, so quasi-Newton steps leave them where they are."""
+
+    def __init__(self, metric: Metric, free: np.ndarray):
+        self.metric, self.free = metric, free
+
+    def solve(self, g: np.ndarray) -> np.ndarray:
+        f = self.free if g.ndim == 1 else self.free[:, None]
+        return f * self.metric.solve(f * g)
 
 
 def _grid_spacing(points: np.ndarray) -> float:

@@ -1,0 +1,149 @@
+"""Contact-angle hysteresis: an active set on the contact line's control points.
+
+A contact-line point stays while theta_R <= theta <= theta_A of its region, advances (wets) at
+theta_A and recedes at theta_R. The energy of a quasi-static step is not smooth where the line
+was (the incremental energy has a kink there), so instead of a smooth minimisation across the
+kink the relaxation iterates an active set on the last control row of the polar grid (the
+contact curve's control polygon):
+
+1. every contact control point starts pinned where the previous state left it; the rest relax;
+2. at that equilibrium (pressure lam), a pinned point j is released to advance when moving it
+   outward lowers the Lagrangian with the advancing angle's wetting term,
+   dE_A/dw_j - lam dV/dw_j < 0, and to recede when moving it inward does with the receding angle's;
+3. released points move freely (``wetting_kind`` advancing or receding: that side's angle on
+   every region; the exact wetting integral keeps step edges sharp, so a line reaching an edge
+   stops on it by itself - Gibbs); one that ends on the wrong side of its pin (advancing points
+   inward, receding ones outward) is put back and pinned;
+4. repeat until no point changes state. A step releases advancing points first; should some
+   points want to recede at the same time, they are released in the next round.
+
+Without hysteresis (theta_A = theta_R = theta_Y everywhere) none of this runs: the plain free
+line is relaxed, and the numbers equal those of a free line.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .dofs import NormalDofs
+from .energy import EnergyModel
+from .model import Droplet
+from .solvers.base import Stepper
+from .solvers.equilibrium import EquilibriumSolver
+
+_RELEASE = 1e-4   # release when the one-sided slope exceeds this fraction of the pressure term
+_ROUNDS = 8        # active-set rounds per relaxation
+
+
+class HysteresisRelaxation(Stepper):
+    """Relax a free-line droplet on a substrate with hysteresis from its current (pinned) line.
+
+    ``step()`` advances the current inner solver by one iteration; between inner solves the
+    active set is updated. ``released``: per azimuth, 0 pinned, +1 advancing, -1 receding.
+    """
+
+    method = "hysteresis"
+
+    def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7, **options):
+        if droplet.physics.pinned or droplet.layout != "polar" or droplet.physics.substrate is None:
+            raise ValueError("hysteresis: needs a polar grid with a free line on a substrate")
+        super().__init__(droplet, max_steps, tol)
+        self.options = options
+        n = droplet.shape[1]
+        self.released = np.zeros(n, dtype=int)
+        self.rounds = 0
+        self._pins = droplet.control_points[-1].copy()  # where each point was pinned
+        self._start_inner(droplet, "young")
+        self.start = self.inner.start
+
+    def _start_inner(self, droplet: Droplet, kind: str) -> None:
+        """A solver for the current active set: a pinned line when every point is pinned, a free
+        one when none is (both the tuned paths, with resampling), masked points otherwise."""
+        budget = max(1, self.max_steps - self.steps)
+        pinned = self.released == 0
+        if np.all(pinned):
+            drop, mask = droplet.with_physics(contact_line="pinned", wetting_kind="young"), None
+        else:
+            drop = droplet.with_physics(contact_line="free", wetting_kind=kind)
+            mask = None if not np.any(pinned) else pinned
+        self.inner = EquilibriumSolver(drop, max_steps=budget, tol=self.tol, pinned_points=mask, **self.options)
+        self.kind = kind
+
+    def _advance(self) -> float:
+        record = self.inner.step()
+        self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
+        residual = record.residual if record is not None else 0.0
+        if self.inner.done:
+            if not self.inner.converged:
+                self._finish(False, self.inner.message)
+            else:
+                self._update_active_set()
+        return residual
+
+    def _update_active_set(self) -> None:
+        self.rounds += 1
+        state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
+        P = self.inner.P
+        out = NormalDofs(state).directions[-1]  # outward in-plane directions of the line's control points
+        # re-pin points that went past their pin the wrong way (beyond a resample's reshuffling)
+        moved = np.einsum("ij,ij->i", P[-1] - self._pins, out)
+        slack = 1e-3 * self.inner.spacing
+        wrong = ((self.released > 0) & (moved < -slack)) | ((self.released < 0) & (moved > slack))
+        if np.any(wrong):
+            Q = P.copy()
+            Q[-1, wrong] = self._pins[wrong]
+            self.released[wrong] = 0
+            self._restart(Q, "advancing" if np.any(self.released > 0) else
+                          "receding" if np.any(self.released < 0) else "young")
+            return
+        slopes = self._slopes(state, P, out)
+        pinned = self.released == 0
+        adv = pinned & (slopes["advancing"] < 0)
+        rec = pinned & (slopes["receding"] > 0) & ~adv
+        if self.kind == "receding" or (not np.any(adv) and np.any(rec)):
+            new, sign = rec, -1
+        else:
+            new, sign = adv, 1
+        if np.any(self.released * sign < 0):  # the other side's points are pinned again at their end
+            self._pins[self.released != 0] = P[-1, self.released != 0]
+            self.released[:] = 0
+        if not np.any(new) or self.rounds >= _ROUNDS:
+            converged = not np.any(new)
+            self._finish(converged, self.inner.message if converged else
+                         f"stopped: the contact line's active set still changed after {_ROUNDS} rounds")
+            return
+        self.released[new] = sign
+        self._restart(P, "advancing" if sign > 0 else "receding")
+
+    def _restart(self, P: np.ndarray, kind: str) -> None:
+        from .lofting_bases import lofting_bases
+        Bu, Bv = lofting_bases(self.inner.state.lofter).collocation
+        nu, nv = P.shape[:2]
+        points = np.matmul(Bv, (Bu @ P.reshape(nu, -1)).reshape(-1, nv, 3))
+        self._start_inner(self.state.with_points(points), kind)
+
+    def _slopes(self, state: Droplet, P: np.ndarray, out: np.ndarray) -> dict:
+        """One-sided slopes dE_kind/dw_j - lam dV/dw_j of moving each contact control point outward."""
+        model = EnergyModel(state)
+        m, n = state.shape
+        result = {}
+        lam = None
+        for kind in ("advancing", "receding"):
+            ev = model.evaluate(P, state.physics.with_(wetting_kind=kind))
+            gE, gV = ev.grad_energy, ev.grad_volume
+            if lam is None:  # the pressure from the interior rows (their Lagrangian gradient vanishes)
+                normals = NormalDofs(state).directions[1:-1]
+                e = np.einsum("ijk,ijk->ij", gE[1:-1], normals).ravel()
+                v = np.einsum("ijk,ijk->ij", gV[1:-1], normals).ravel()
+                lam = float(e @ v / (v @ v))
+            se = np.einsum("jk,jk->j", gE[-1], out)
+            sv = np.einsum("jk,jk->j", gV[-1], out)
+            scale = _RELEASE * np.abs(lam * sv).max()
+            slope = se - lam * sv
+            result[kind] = np.where(np.abs(slope) > scale, slope, 0.0)
+        return result
+
+    def _energy_volume(self):
+        return self.inner._energy_volume()
+
+    def _contact_angles(self):
+        return self.inner._contact_angles()
