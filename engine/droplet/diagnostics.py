@@ -26,6 +26,7 @@ class Diagnostics:
     Stats are dicts: base_radius and contact_angle_deg {mean, min, max} along the contact line
     (arc-length weighted mean); mean_curvature {mean, cv} with cv = std(H) / mean(H) area
     weighted; young_laplace {pressure, rms, max}, the residual relative to |pressure|.
+    base_center (x, y): the centroid of the wetted base, from which base_radius is measured.
     """
     volume: float
     target_volume: float
@@ -40,6 +41,7 @@ class Diagnostics:
     contact_angle_deg: dict
     mean_curvature: dict
     young_laplace: dict
+    base_center: tuple = (0.0, 0.0)
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -177,4 +179,5 @@ def diagnose(droplet: Droplet) -> Diagnostics:
         base_radius=_stats(radius, ds), contact_angle_deg=_stats(angles, ds),
         mean_curvature={"mean": H_mean, "cv": H_std / abs(H_mean) if H_mean else float("inf")},
         young_laplace={"pressure": pressure, "rms": float(np.sqrt(np.sum(resid ** 2 * dA) / total)),
-                       "max": float(np.abs(resid).max(initial=0.0))})
+                       "max": float(np.abs(resid).max(initial=0.0))},
+        base_center=(float(cx), float(cy)))
