@@ -27,10 +27,11 @@ def add_parser(sub) -> None:
                    help="starting shape: spherical cap on a polar grid, or the report's quartic dome")
     p.add_argument("--grid", type=int, default=32, help="grid size N (N x N data points), 6 to 256")
     p.add_argument("--degree", type=int, default=3, help="NURBS degree in both directions (3 to 5 advised)")
-    p.add_argument("--contact-line", choices=("pinned", "free"), required=True)
+    p.add_argument("--contact-line", choices=("pinned", "free"), default=None,
+                   help="required unless --state gives it")
     p.add_argument("--base-radius", type=float, default=None,
                    help="base radius of the cap (half width of the dome); default: the hemisphere of the volume")
-    p.add_argument("--volume", type=float, required=True, help="droplet volume (> 0)")
+    p.add_argument("--volume", type=float, default=None, help="droplet volume (> 0); required unless --state")
     p.add_argument("--young-angle", type=float, default=90.0,
                    help=f"Young contact angle in degrees, {YOUNG_ANGLE_RANGE[0]:g} to {YOUNG_ANGLE_RANGE[1]:g}")
     p.add_argument("--gravity", type=float, default=0.0,
@@ -43,12 +44,139 @@ def add_parser(sub) -> None:
     p.add_argument("--tol", type=float, default=None, help="convergence tolerance (default 1e-7; seed 1e-4)")
     p.add_argument("--history", metavar="FILE.csv", default=None, help="write one CSV row per step")
     p.add_argument("--json", action="store_true", help="print one JSON object as the last line")
+    add_substrate_arguments(p)
     p.set_defaults(func=run)
+
+
+def add_substrate_arguments(p) -> None:
+    """The substrate, hysteresis, start and saved-state flags (shared with ``protocol``)."""
+    p.add_argument("--substrate", metavar="FILE.json", default=None,
+                   help="wettability map (JSON: background angles and patches); --young-angle, "
+                        "--advancing-angle and --receding-angle fill in what it leaves out")
+    p.add_argument("--advancing-angle", type=float, default=None,
+                   help="advancing contact angle in degrees (hysteresis; uniform substrate unless --substrate)")
+    p.add_argument("--receding-angle", type=float, default=None,
+                   help="receding contact angle in degrees (hysteresis; uniform substrate unless --substrate)")
+    p.add_argument("--center", metavar="X,Y", default=None, help="centre of the start cap on the substrate")
+    p.add_argument("--start-angle", type=float, default=None, metavar="DEG",
+                   help="contact angle of the start cap when no --base-radius is given (default: the Young "
+                        "angle, or the substrate's background angle; a pinned line starts as the hemisphere)")
+    p.add_argument("--save-state", metavar="F.json", default=None, help="write the final state (points, "
+                   "physics, substrate) to this file")
+    p.add_argument("--state", metavar="F.json", default=None,
+                   help="start from a saved state; its settings apply unless flags override them")
+
+
+def _parse_center(text: str | None) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    try:
+        x, y = (float(t) for t in text.split(","))
+    except ValueError:
+        raise ValueError(f"--center must be two numbers X,Y, got {text!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ValueError(f"--center must be finite, got {text!r}")
+    return x, y
+
+
+def substrate_from_args(args):
+    """The Substrate the flags describe (None for a plain uniform Young angle)."""
+    from ..substrate import ANGLE_RANGE, load_substrate, uniform_substrate
+    lo, hi = ANGLE_RANGE
+    for flag in ("advancing_angle", "receding_angle"):
+        value = getattr(args, flag)
+        if value is not None and not (math.isfinite(value) and lo <= value <= hi):
+            raise ValueError(f"--{flag.replace('_', '-')} must lie in [{lo:g}, {hi:g}] degrees, got {value}")
+    if args.substrate:
+        defaults = {"young_angle": args.young_angle, "advancing_angle": args.advancing_angle,
+                    "receding_angle": args.receding_angle}
+        try:
+            return load_substrate(args.substrate, defaults=defaults)
+        except ValueError as exc:
+            raise ValueError(f"--substrate: {exc}") from None
+    if args.advancing_angle is not None or args.receding_angle is not None:
+        adv = args.advancing_angle if args.advancing_angle is not None else args.young_angle
+        rec = args.receding_angle if args.receding_angle is not None else args.young_angle
+        if not rec <= args.young_angle <= adv:
+            raise ValueError(f"--receding-angle <= --young-angle <= --advancing-angle must hold, got {rec:g}, "
+                             f"{args.young_angle:g}, {adv:g}")
+        return uniform_substrate(args.young_angle, adv, rec)
+    return None
+
+
+def _with_substrate(drop, substrate):
+    if substrate is None:
+        return drop
+    lo, hi = YOUNG_ANGLE_RANGE
+    return drop.with_physics(substrate=substrate, young_angle=float(np.clip(substrate.background.young, lo, hi)))
+
+
+def start_from_state(args):
+    """The droplet of ``--state``, with the flags that were given overriding its settings."""
+    from ..droplet import droplet_from_json
+    try:
+        with open(args.state) as fh:
+            drop = droplet_from_json(fh.read())
+    except OSError as exc:
+        raise ValueError(f"--state: cannot read {args.state!r}: {exc.strerror}") from None
+    except ValueError as exc:
+        raise ValueError(f"--state: {exc}") from None
+    changes = {}
+    if args.volume is not None:
+        changes["volume"] = args.volume
+    if args.contact_line is not None:
+        changes["contact_line"] = args.contact_line
+    for flag, default in (("gravity", 0.0), ("young_angle", 90.0)):  # given: not the parser's default
+        if getattr(args, flag) != default:
+            changes[flag] = getattr(args, flag)
+    drop = drop.with_physics(**changes)
+    if args.substrate or args.advancing_angle is not None or args.receding_angle is not None:
+        drop = _with_substrate(drop, substrate_from_args(args))
+    return drop
+
+
+def start_cap(args):
+    """The start cap of the flags: --start-angle (default the Young or background angle) for a
+    free line without --base-radius, moved to --center."""
+    substrate = substrate_from_args(args)
+    angle = None
+    if args.base_radius is None and (args.contact_line == "free" or args.start_angle is not None):
+        angle = args.start_angle
+        if angle is None:
+            angle = args.young_angle if substrate is None else min(substrate.background.young, 179.0)
+            lo, hi = YOUNG_ANGLE_RANGE
+            if not (math.isfinite(angle) and lo <= angle <= hi):
+                angle = None  # a bad --young-angle is reported by the physics, naming it
+        if angle is not None and not (math.isfinite(angle) and 0 < angle < 180):
+            raise ValueError(f"--start-angle must lie strictly between 0 and 180 degrees, got {angle}")
+    drop = spherical_cap(args.grid, args.degree, base_radius=args.base_radius, volume=args.volume,
+                         contact_angle=angle, contact_line=args.contact_line, young_angle=args.young_angle,
+                         gravity=args.gravity)
+    center = _parse_center(args.center)
+    if center is not None:
+        pts = drop.points.copy()
+        pts[..., 0] += center[0]
+        pts[..., 1] += center[1]
+        drop = drop.with_points(pts)
+    return _with_substrate(drop, substrate)
+
+
+def save_state(path: str, droplet) -> None:
+    from ..droplet import droplet_to_json
+    try:
+        with open(path, "w") as fh:
+            fh.write(droplet_to_json(droplet))
+    except OSError as exc:
+        raise ValueError(f"--save-state: cannot write {path!r}: {exc.strerror}") from None
 
 
 def build_droplet(args: argparse.Namespace):
     """The starting droplet the arguments describe (perturbed if asked)."""
-    if args.shape == "cap":
+    if getattr(args, "state", None):
+        drop = start_from_state(args)
+    elif args.shape == "cap" and hasattr(args, "substrate"):
+        drop = start_cap(args)
+    elif args.shape == "cap":
         drop = spherical_cap(args.grid, args.degree, base_radius=args.base_radius, volume=args.volume,
                              contact_line=args.contact_line, young_angle=args.young_angle,
                              gravity=args.gravity)
@@ -80,8 +208,17 @@ def summary_dict(solver, wall_s: float) -> dict:
                              "contact_angle_deg", "mean_curvature")}
     out.update(steps=solver.steps, converged=solver.converged, wall_s=wall_s, method=solver.method,
                message=solver.message, target_volume=d["target_volume"], area_lv=d["area_lv"],
-               area_sl=d["area_sl"], young_laplace=d["young_laplace"])
+               area_sl=d["area_sl"], young_laplace=d["young_laplace"], base_center=list(d["base_center"]),
+               base_area=d["area_sl"])
     return out
+
+
+def _solver(drop, args, options):
+    """The solver for the start droplet: hysteresis-aware on a substrate with advancing/receding angles."""
+    if args.method == "default":
+        from ..droplet.protocol import make_relaxation
+        return make_relaxation(drop, **options)
+    return make_solver(drop, args.method, **options)
 
 
 def _finite(obj) -> bool:
@@ -101,6 +238,10 @@ def write_history(path: str, solver) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if not getattr(args, "state", None):
+        for flag in ("volume", "contact_line"):
+            if getattr(args, flag) is None:
+                raise ValueError(f"--{flag.replace('_', '-')} is required (unless --state gives it)")
     if args.grid is not None and not 6 <= args.grid <= 256:
         raise ValueError(f"--grid must be an integer from 6 to 256, got {args.grid}")
     if args.seed < 0:
@@ -116,7 +257,7 @@ def run(args: argparse.Namespace) -> int:
                "tol": (1e-4 if seed_method else 1e-7) if args.tol is None else args.tol}
     drop = build_droplet(args)
     t0 = time.perf_counter()
-    solver = make_solver(drop, args.method, **options)
+    solver = _solver(drop, args, options)
     solver.run()
     wall = time.perf_counter() - t0
     result = summary_dict(solver, wall)
@@ -129,6 +270,8 @@ def run(args: argparse.Namespace) -> int:
             write_history(args.history, solver)
         except OSError as exc:
             raise ValueError(f"--history: cannot write {args.history!r}: {exc.strerror}") from None
+    if getattr(args, "save_state", None):
+        save_state(args.save_state, solver.state)
     if args.json:
         print(json.dumps(result))
     else:

@@ -17,8 +17,14 @@ contact curve's control polygon):
 4. repeat until no point changes state. A step releases advancing points first; should some
    points want to recede at the same time, they are released in the next round.
 
-Without hysteresis (theta_A = theta_R = theta_Y everywhere) none of this runs: the plain free
-line is relaxed, and the numbers equal those of a free line.
+Step edges (Gibbs): the exact wetting integral has a kink where the line crosses an edge, and
+a quasi-Newton line search stalls there once the line rests on it. When the inner solver stalls,
+the contact control points whose curve point lies within ``_ON_EDGE`` grid spacings of an edge
+are pinned where they are, and the rest relaxes on (a line on an edge takes any angle between its
+sides'). The same runs on a patterned substrate without hysteresis (``edges_only``).
+
+Without hysteresis on a uniform substrate none of this runs: the plain free line is relaxed
+(``protocol.make_relaxation``), and the numbers equal those of a free line.
 """
 from __future__ import annotations
 
@@ -32,6 +38,7 @@ from .solvers.equilibrium import EquilibriumSolver
 
 _RELEASE = 1e-4   # release when the one-sided slope exceeds this fraction of the pressure term
 _ROUNDS = 8        # active-set rounds per relaxation
+_ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
 
 
 class HysteresisRelaxation(Stepper):
@@ -49,7 +56,8 @@ class HysteresisRelaxation(Stepper):
         super().__init__(droplet, max_steps, tol)
         self.options = options
         n = droplet.shape[1]
-        self.released = np.zeros(n, dtype=int)
+        self.edges_only = not droplet.physics.substrate.has_hysteresis
+        self.released = np.ones(n, dtype=int) if self.edges_only else np.zeros(n, dtype=int)
         self.rounds = 0
         self._pins = droplet.control_points[-1].copy()  # where each point was pinned
         self._start_inner(droplet, "young")
@@ -73,11 +81,38 @@ class HysteresisRelaxation(Stepper):
         self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
         residual = record.residual if record is not None else 0.0
         if self.inner.done:
+            if self.inner.stalled and self.rounds < _ROUNDS and self._pin_on_edges():
+                return residual
             if not self.inner.converged:
                 self._finish(False, self.inner.message)
+            elif self.edges_only:
+                self._finish(True, self.inner.message)
             else:
                 self._update_active_set()
         return residual
+
+    def _pin_on_edges(self) -> bool:
+        """Pin the moving contact control points that rest on a step edge (see the module);
+        False when none does."""
+        from ..substrate.clipping import collect_edges, edge_distance
+        from .lofting_bases import lofting_bases
+        state, P = self.inner.state, self.inner.P
+        patches = [p for p in state.physics.substrate.wettability.patches if p.sharp]
+        bases = lofting_bases(state.lofter)
+        _, sv = bases.control_sites
+        Bv = bases._basis(1, sv, 0)[0]
+        Q = (Bv @ P[-1])[:, :2]  # the curve where each contact control point acts most
+        lo, hi = Q.min(axis=0), Q.max(axis=0)
+        pad = 0.1 * float(max(hi - lo)) + 1e-12
+        edges = collect_edges(tuple(patches), (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad))
+        near = (edge_distance(edges, Q) < _ON_EDGE * self.inner.spacing) & (self.released != 0)
+        if not np.any(near):
+            return False
+        self.rounds += 1
+        self.released[near] = 0
+        self._pins[near] = P[-1, near]
+        self._restart(P, self.kind)
+        return True
 
     def _update_active_set(self) -> None:
         self.rounds += 1

@@ -24,10 +24,12 @@ _LINE_SAMPLES = 512
 
 
 def make_relaxation(droplet: Droplet, **options):
-    """The stepper that relaxes ``droplet`` from its current state: hysteresis-aware when its
-    substrate has advancing/receding angles and its line is free."""
+    """The stepper that relaxes ``droplet`` from its current state: the contact line's active set
+    (``hysteresis``) when its line is free on a substrate with hysteresis or sharp edges."""
     ph = droplet.physics
-    if ph.substrate is not None and ph.substrate.has_hysteresis and not ph.pinned and droplet.layout == "polar":
+    active = ph.substrate is not None and (ph.substrate.has_hysteresis or
+                                           (ph.patterned and ph.substrate.wettability.sharp))
+    if active and not ph.pinned and droplet.layout == "polar":
         return HysteresisRelaxation(droplet, **options)
     return make_solver(droplet, **options)
 

@@ -216,3 +216,18 @@ def edge_sum(edges: Edges, seg_cuts: list, circ_cuts: list, f, polygon: np.ndarr
             xdy = cx * r * (np.sin(hi) - np.sin(lo)) + r * r * (0.5 * (hi - lo) + 0.25 * (np.sin(2 * hi) - np.sin(2 * lo)))
             total += float(np.sum(jump * xdy))
     return total
+
+
+def edge_distance(edges: Edges, Q: np.ndarray) -> np.ndarray:
+    """Distance (k,) from points Q (k, 2) to the nearest edge (inf without edges)."""
+    best = np.full(len(Q), np.inf)
+    S, K = edges.segments, edges.circles
+    if len(S):
+        a, d = S[:, :2], S[:, 2:] - S[:, :2]
+        t = np.clip(((Q[:, None, :] - a[None]) * d[None]).sum(axis=2) / (d * d).sum(axis=1)[None], 0.0, 1.0)
+        near = a[None] + t[..., None] * d[None]
+        best = np.minimum(best, np.sqrt(((Q[:, None, :] - near) ** 2).sum(axis=2)).min(axis=1))
+    if len(K):
+        r = np.sqrt(((Q[:, None, :] - K[None, :, :2]) ** 2).sum(axis=2))
+        best = np.minimum(best, np.abs(r - K[None, :, 2]).min(axis=1))
+    return best

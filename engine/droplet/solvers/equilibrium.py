@@ -79,6 +79,7 @@ class EquilibriumSolver(Stepper):
         self.rebases = 0
         self.resamples = 0
         self.rejected_resamples = 0
+        self.stalled = False
         self._resample_quality = _RESAMPLE_QUALITY
         self._final_resamples = 0
         self._metric_age = 0
@@ -217,6 +218,7 @@ class EquilibriumSolver(Stepper):
         elif status == "below":
             self._finish(False, self._below_message())
         elif status == "stuck":
+            self.stalled = True  # a kink of the energy (a line on a step edge) may be what stops it
             hint = ("; a Young angle field with jumps makes the energy non-smooth: smooth its steps (e.g. tanh "
                     "over a few grid spacings), or give it as a substrate with sharp patches (exact across "
                     "edges)") if physics.young_angle_field is not None else ""
