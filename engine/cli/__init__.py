@@ -8,9 +8,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import loft_table, relax
+from . import loft_table, protocol, relax
 
-COMMANDS = (relax, loft_table)
+COMMANDS = (relax, loft_table, protocol)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -77,6 +77,7 @@ class Protocol:
         self.options = solver_options
         self.state = droplet
         self.states: list[dict] = []
+        self.lines: list[np.ndarray] = []  # the contact line (samples, 2) of every state, for top views
         self.jumps: list[dict] = []
         self.done = False
         self.converged = True
@@ -109,6 +110,7 @@ class Protocol:
         self.states.append(record)
         self.converged &= bool(self.solver.converged)
         line = contact_line(self.state)
+        self.lines.append(line)
         if self._line is not None:
             spacing = float(np.sum(np.hypot(*np.diff(np.vstack([line, line[:1]]), axis=0).T))) / self.state.shape[1]
             dist = line_distance(line, self._line)
