@@ -1,0 +1,128 @@
+"""Equilibria on patterned substrates and with hysteresis, against spherical caps and the Gibbs rule.
+
+References are written here (reference note on substrates): without gravity every state is a
+spherical cap, so
+
+- a disk patch of radius 1 at theta_in in a theta_out background, drop centred on it: for
+  V < g(theta_in) a free theta_in cap inside the patch; for g(theta_in) < V < g(theta_out) the
+  line rests on the edge with V = g(theta) (Gibbs: any angle between the two); above, a free
+  theta_out cap outside. g(theta) = pi (1 - cos)^2 (2 + cos) / (3 sin^3) (base radius 1);
+- a hysteresis cycle on a uniform substrate: pinned while theta_R <= theta <= theta_A, else the
+  free cap at theta_A (advancing) or theta_R (receding), the line's radius carried from state to state.
+Energies: A_lv = 2 pi R h of the cap, minus the cosines times the wetted areas of each region.
+"""
+import numpy as np
+import pytest
+
+from engine.droplet import spherical_cap
+from engine.droplet.protocol import make_relaxation, run_protocol
+from engine.substrate import substrate_from_dict, uniform_substrate
+from reference_solutions import cap_angle_deg, cap_height, cap_of_volume_angle
+
+ANGLE, RADIUS, CENTRE, ENERGY, VOLUME = 0.5, 5e-3, 1e-2, 2e-3, 1e-9
+
+
+def g(theta_deg):
+    c, s = np.cos(np.radians(theta_deg)), np.sin(np.radians(theta_deg))
+    return np.pi * (1 - c) ** 2 * (2 + c) / (3 * s ** 3)
+
+
+def disk_reference(V, theta_in, theta_out):
+    """(base radius, contact angle, energy) of the centred drop on the unit disk patch."""
+    ci, co = np.cos(np.radians(theta_in)), np.cos(np.radians(theta_out))
+    if V <= g(theta_in):
+        a, h, R = cap_of_volume_angle(V, theta_in)
+        return a, theta_in, 2 * np.pi * R * h - ci * np.pi * a * a
+    if V >= g(theta_out):
+        a, h, R = cap_of_volume_angle(V, theta_out)
+        return a, theta_out, 2 * np.pi * R * h - ci * np.pi - co * np.pi * (a * a - 1)
+    h = cap_height(1.0, V)
+    return 1.0, cap_angle_deg(1.0, h), np.pi * (1 + h * h) - ci * np.pi
+
+
+def disk(theta_in, theta_out, center=(0.0, 0.0)):
+    return substrate_from_dict({"young_angle": theta_out, "patches": [
+        {"shape": "disk", "center": list(center), "radius": 1.0, "young_angle": theta_in}]})
+
+
+def relax_on(substrate, V, start_angle, grid=16, shift=(0.0, 0.0)):
+    drop = spherical_cap(grid, volume=V, contact_angle=start_angle, contact_line="free")
+    if shift != (0.0, 0.0):
+        pts = drop.points.copy()
+        pts[..., 0] += shift[0]
+        pts[..., 1] += shift[1]
+        drop = drop.with_points(pts)
+    solver = make_relaxation(drop.with_physics(substrate=substrate)).run()
+    assert solver.converged, solver.message
+    return solver
+
+
+@pytest.mark.parametrize("theta_in, theta_out, V", [
+    (60, 120, 0.5), (60, 120, 3.0), (60, 120, 8.0), (40, 100, 0.2), (40, 100, 1.5)])
+def test_disk_patch_regimes(theta_in, theta_out, V):
+    a, theta, E = disk_reference(V, theta_in, theta_out)
+    d = relax_on(disk(theta_in, theta_out), V, 90.0).diagnostics
+    assert abs(d.volume_rel_error) < VOLUME
+    assert d.base_radius["mean"] == pytest.approx(a, rel=RADIUS)
+    assert d.contact_angle_deg["mean"] == pytest.approx(theta, abs=ANGLE)
+    assert d.energy == pytest.approx(E, rel=ENERGY)
+    assert np.hypot(*d.base_center) < CENTRE
+
+
+def test_regimes_are_distinct():
+    """The three disk references differ (so the test above can tell them apart)."""
+    r = [disk_reference(V, 60, 120) for V in (0.5, 3.0, 8.0)]
+    assert r[0][0] < 0.9 and r[1][0] == 1.0 and r[2][0] > 1.1
+    assert r[1][1] not in (60, 120)
+
+
+@pytest.mark.slow
+def test_drop_started_half_off_the_patch_ends_centred():
+    """Start centred at (0.8, 0.3) on a patch at the origin: the energy pulls it onto the patch."""
+    d = relax_on(disk(60, 120), 3.0, 90.0, shift=(0.8, 0.3)).diagnostics
+    a, theta, E = disk_reference(3.0, 60, 120)
+    assert np.hypot(*d.base_center) < CENTRE
+    assert d.contact_angle_deg["mean"] == pytest.approx(theta, abs=ANGLE)
+    assert d.energy == pytest.approx(E, rel=ENERGY)
+
+
+def hysteresis_reference(a0, volumes, advancing, receding):
+    """States (a, theta) of a quasi-static cycle on a uniform substrate, from base radius a0."""
+    a, out = a0, []
+    for V in volumes:
+        theta = cap_angle_deg(a, cap_height(a, V))
+        if theta > advancing:
+            theta, a = advancing, cap_of_volume_angle(V, advancing)[0]
+        elif theta < receding:
+            theta, a = receding, cap_of_volume_angle(V, receding)[0]
+        out.append((a, theta))
+    return out
+
+
+def test_hysteresis_cycle_on_a_uniform_substrate():
+    """theta_A = 100, theta_R = 50, start: the cap of base radius 1 at 75 deg; inflate, deflate."""
+    start = spherical_cap(16, base_radius=1.0, contact_angle=75.0, contact_line="free")
+    V0 = start.physics.volume
+    volumes = V0 * np.array([1.0, 2.0, 3.0, 4.0, 2.5, 1.5, 0.7, 0.4])
+    proto = run_protocol(start.with_physics(substrate=uniform_substrate(75, 100, 50)), volumes)
+    assert proto.converged, proto.message
+    ref = hysteresis_reference(1.0, volumes, 100.0, 50.0)
+    regimes = set()
+    for st, (a, theta), V in zip(proto.states, ref, volumes):
+        assert abs(st["volume"] - V) < VOLUME * V
+        assert st["base_radius"]["mean"] == pytest.approx(a, rel=RADIUS)
+        assert st["contact_angle_deg"]["mean"] == pytest.approx(theta, abs=ANGLE)
+        h = cap_height(a, V)
+        assert st["apex_height"] == pytest.approx(h, rel=RADIUS)
+        regimes.add("A" if theta == 100 else "R" if theta == 50 else "pinned")
+    assert regimes == {"A", "R", "pinned"}  # every branch of the loop was visited
+    assert proto.jumps == []  # steps small enough to follow the line continuously
+
+
+def test_without_hysteresis_keys_results_equal_the_free_line():
+    plain = spherical_cap(16, volume=1.0, contact_angle=90.0, contact_line="free", young_angle=70.0)
+    a = make_relaxation(plain).run()
+    b = make_relaxation(plain.with_physics(substrate=uniform_substrate(70.0))).run()
+    assert type(a) is type(b)
+    assert a.diagnostics.energy == b.diagnostics.energy
+    assert np.array_equal(a.state.points, b.state.points)
