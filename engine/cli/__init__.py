@@ -8,9 +8,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import fit, loft_table, relax
+from . import fit, loft_table, protocol, relax
 
-COMMANDS = (relax, loft_table, fit)
+COMMANDS = (relax, loft_table, protocol, fit)
 
 
 class _Parser(argparse.ArgumentParser):
