@@ -54,6 +54,8 @@ class ProtocolRun:
     def __init__(self, obj, volumes: list[float]):
         drop = settings.with_settings(obj, store.load(obj))
         options = settings.solver_options(obj)
+        if options.get("method") == "default":  # the engine's default; its hysteresis stepper takes no method
+            options.pop("method")
         try:
             self.protocol = engine_link.load("droplet.protocol").Protocol(drop, volumes, **options)
         except ValueError as exc:

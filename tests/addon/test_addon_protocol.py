@@ -42,8 +42,8 @@ def engine_run(addon, obj, volumes):
     drop_mod = engine(addon, "droplet")
     start = drop_mod.droplet_from_json(obj.droplet.state).with_physics(
         contact_line="free", young_angle=math.degrees(obj.droplet.young_angle), gravity=0.0)
-    return engine(addon, "droplet.protocol").run_protocol(start, volumes, method="default",
-                                                         tol=obj.droplet.tolerance, max_steps=obj.droplet.max_steps)
+    return engine(addon, "droplet.protocol").run_protocol(start, volumes, tol=obj.droplet.tolerance,
+                                                         max_steps=obj.droplet.max_steps)
 
 
 def test_protocol_equals_the_engines_run_and_bakes_each_state(bpy, addon):
@@ -166,3 +166,31 @@ def test_protocol_on_a_preset_substrate_and_save_reload(bpy, addon, tmp_path):
     assert (obj.droplet_protocol.table, obj.droplet.state, len(obj.data.shape_keys.key_blocks)) == saved
     image = bpy.data.images[f"{obj.name} Protocol"]
     assert image.packed_file is not None and tuple(image.size) == (900, 1000)
+
+
+def test_a_hysteresis_loop_from_the_physics_panel_equals_the_engines(bpy, addon):
+    """Advancing 110, receding 70 degrees on a uniform substrate (the Physics panel's hysteresis):
+    inflating pins the line until the angle reaches 110, then it advances at 110; deflating pins it
+    again until 70 (the cap formulas: the angle of a pinned cap rises with its volume)."""
+    obj = free_droplet(bpy, young_deg=90.0)
+    w = obj.droplet_wetting
+    w.use_hysteresis, w.advancing_angle, w.receding_angle = True, math.radians(110), math.radians(70)
+    volumes = [2.0944, 3.5, 5.0, 3.5, 2.0944, 1.2]
+    assert bpy.ops.droplet.protocol(volumes=",".join(map(str, volumes))) == {"FINISHED"}
+    states = json.loads(obj.droplet_protocol.table)
+    # the same substrate as the engine's own: the angles as Blender's single-precision radians give them
+    adv, rec, young = (math.degrees(x) for x in (w.advancing_angle, w.receding_angle, obj.droplet.young_angle))
+    sub = engine(addon, "substrate").uniform_substrate(young, adv, rec)
+    start = engine(addon, "droplet").droplet_from_json(obj.droplet.start_state).with_physics(
+        contact_line="free", young_angle=young, substrate=sub)
+    reference = engine(addon, "droplet.protocol").run_protocol(start, volumes, tol=obj.droplet.tolerance,
+                                                              max_steps=obj.droplet.max_steps)
+    for mine, ref in zip(states, reference.states, strict=True):
+        assert mine["contact_angle_deg"]["mean"] == pytest.approx(ref["contact_angle_deg"]["mean"], abs=1e-9)
+        assert mine["base_radius"]["mean"] == pytest.approx(ref["base_radius"]["mean"], rel=1e-9)
+    angle = [s["contact_angle_deg"]["mean"] for s in states]
+    radius = [s["base_radius"]["mean"] for s in states]
+    assert all(69.5 < a < 110.5 for a in angle)
+    assert angle[2] == pytest.approx(110.0, abs=0.5) and radius[2] > radius[0] + 0.05   # advanced at theta_A
+    assert radius[3] == pytest.approx(radius[2], rel=5e-3) and angle[3] < 105.0          # pinned on the way down
+    assert state(obj)["substrate"]["advancing_angle"] == pytest.approx(110.0)
