@@ -18,8 +18,8 @@ def draw_wetting(layout, obj) -> None:
     layout.prop(w, "use_hysteresis")
     if w.use_hysteresis:
         col = layout.column(align=True)
-        col.prop(w, "advancing_angle", text="Advancing")
-        col.prop(w, "receding_angle", text="Receding")
+        col.prop(w, "advancing_angle", text="Advancing \u03b8")
+        col.prop(w, "receding_angle", text="Receding \u03b8")
 
 
 def draw_legend(layout, sub) -> None:
@@ -69,11 +69,11 @@ class DROPLET_PT_substrate(DropletPanel, bpy.types.Panel):
         layout.label(text=f"{sub.name} ({s.source.lower()})", icon="MESH_GRID")
         draw_legend(layout, sub)
         col = layout.column(align=True)
-        col.prop(s, "paint_min_angle")
-        col.prop(s, "paint_max_angle")
+        col.prop(s, "paint_min_angle", text="Black \u03b8")
+        col.prop(s, "paint_max_angle", text="White \u03b8")
         row = layout.row(align=True)
-        row.operator("droplet.substrate_paint", icon="BRUSH_DATA")
-        row.operator("droplet.substrate_apply_paint", icon="CHECKMARK")
+        row.operator("droplet.substrate_paint", text="Paint", icon="BRUSH_DATA")
+        row.operator("droplet.substrate_apply_paint", text="Apply", icon="CHECKMARK")
 
 
 CLASSES = (DROPLET_PT_substrate,)

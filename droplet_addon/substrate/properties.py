@@ -74,8 +74,8 @@ def draw_preset_options(layout, owner) -> None:
     layout.use_property_decorate = False
     col = layout.column()
     col.prop(owner, "preset")
-    col.prop(owner, "background_angle")
-    col.prop(owner, "patch_angle")
+    col.prop(owner, "background_angle", text="Outside \u03b8")  # short labels: a narrow sidebar cuts them
+    col.prop(owner, "patch_angle", text="Patch \u03b8")
     names = {"DISK": ("center", "radius"), "RING": ("center", "inner_radius", "outer_radius"),
              "STRIPES": ("width", "period", "stripe_angle", "offset"), "CHECKERBOARD": ("period",),
              "PILLARS": ("side", "pitch"), "POLYGON": ()}[owner.preset]

@@ -18,7 +18,9 @@ any exception is printed (a traceback in the log fails the test) and recorded.
 6. a second run, cancelled with a right-click, restores too;
 7. a drop relaxed on a preset substrate (a wettable disk on a repellent plane), screenshot;
 8. a modal protocol cancelled with Esc restores exactly; a protocol run from a key press (F7)
-   is undone by Ctrl+Z.
+   is undone by Ctrl+Z;
+9. a modal fit of a 150 000-point cloud cancelled with Esc makes nothing; a small one fits to
+   the end (a new active droplet, the scan coloured).
 """
 import json
 import math
@@ -108,6 +110,19 @@ def record_status_texts():
     relax._status = recording
 
 
+def record_failures():
+    """Keep the messages the protocol and fit operators refuse with (a modal report is not printed)."""
+    results["refusals"] = []
+    for name in ("protocol.operators", "scan.operators"):
+        module = sys.modules[f"{MODULE}.droplet_addon.{name}"]
+        original = module.fail
+
+        def recording(op, exc, original=original):
+            results["refusals"].append(f"{op.bl_idname}: {exc}")
+            return original(op, exc)
+        module.fail = recording
+
+
 def state_difference(a: dict, b: dict) -> float:
     """Largest difference between two stored droplet states: numbers compared as arrays, the rest
     must be equal (else infinity)."""
@@ -153,6 +168,7 @@ def step_machine():
             finish(False)
             return None
         record_status_texts()
+        record_failures()
         bpy.types.DROPLET_PT_create.append(_mark("create"))
         keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
         keymap.keymap_items.new("droplet.step", "F5", "PRESS")  # a real key event runs an operator
@@ -442,6 +458,7 @@ def step_machine():
         x, y = screen_xy(window, region)
         xdo("mousemove", x, y)
         xdo("key", "F7")
+        log("sent F7 (droplet.protocol)")
         state["phase"] = "undo_protocol_wait"
         state["t_key"] = time.time()
         return 0.5
@@ -450,6 +467,8 @@ def step_machine():
         if (running() or not obj.droplet_protocol.table) and time.time() - state["t_key"] < 60:
             return 0.3
         results["key_protocol_ran"] = bool(obj.droplet_protocol.table) and obj.droplet.state != state["undo4"][0]
+        log(f"F7 protocol: table {bool(obj.droplet_protocol.table)}, running {running()}, "
+            f"{time.time() - state['t_key']:.1f} s")
         results["key_protocol_keys"] = len(obj.data.shape_keys.key_blocks) if obj.data.shape_keys else 0
         xdo("key", "ctrl+z")
         state["phase"] = "undo_protocol_check"
@@ -462,6 +481,55 @@ def step_machine():
         results["undo_protocol_restores"] = obj is not None and obj.droplet.state == state["undo4"][0] \
             and obj.droplet_protocol.table == state["undo4"][1]
         results["phases"].append("protocol undo checked")
+        state["phase"] = "fit"
+        return 0.2
+    if phase in ("fit", "fit_small"):  # a big cloud fitted modally and cancelled; then a small one to the end
+        synthetic = sys.modules.get(f"{MODULE}.engine.fit.synthetic") or __import__(
+            f"{MODULE}.engine.fit.synthetic", fromlist=["spherical_cap_scan"])
+        big = phase == "fit"
+        pts = synthetic.spherical_cap_scan(60.0, n_drop=150_000 if big else 4000, sigma=0.002, seed=3)
+        name = "Big Cloud" if big else "Small Cloud"
+        mesh = bpy.data.meshes.new(name)
+        mesh.vertices.add(len(pts))
+        mesh.vertices.foreach_set("co", pts.astype(np.float32).ravel())
+        scan = bpy.data.objects.new(name, mesh)
+        bpy.context.scene.collection.objects.link(scan)
+        for o in bpy.context.view_layer.objects:
+            o.select_set(False)
+        scan.select_set(True)
+        bpy.context.view_layer.objects.active = scan
+        state["objects_before_fit"] = set(bpy.data.objects.keys())
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        with override():
+            result = bpy.ops.droplet.fit("INVOKE_DEFAULT")
+        results[f"{phase}_invoke_result"] = sorted(result)
+        state["phase"] = f"{phase}_wait"
+        state["t_invoke"] = time.time()
+        return 1.0 if big else 0.3
+    if phase == "fit_wait":
+        xdo("key", "Escape")
+        state["phase"] = "fit_check"
+        state["esc_at"] = time.time()
+        return 2.0
+    if phase == "fit_check":
+        scan = bpy.data.objects["Big Cloud"]
+        results["fit_esc_nothing_made"] = set(bpy.data.objects.keys()) == state["objects_before_fit"] \
+            and "fit_distance" not in scan.data.attributes
+        results["phases"].append("fit esc checked")
+        state["phase"] = "fit_small"
+        return 0.2
+    if phase == "fit_small_wait":
+        made = set(bpy.data.objects.keys()) - state["objects_before_fit"]
+        if not made and time.time() - state["t_invoke"] < 60:
+            return 0.3
+        drop = bpy.data.objects.get("Small Cloud Droplet")
+        results["fit_small"] = None if drop is None else {
+            "active": bpy.context.view_layer.objects.active == drop,
+            "contact_angle": drop.droplet.contact_angle,
+            "summary_angle": json.loads(drop.droplet_fit.summary)["contact_angle_deg"]["mean"],
+            "colored": "fit_distance_color" in bpy.data.objects["Small Cloud"].data.attributes}
+        results["phases"].append("fit checked")
         finish(True)
         return None
     raise RuntimeError(f"unknown phase {phase}")

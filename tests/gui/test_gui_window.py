@@ -186,6 +186,16 @@ def test_a_protocol_from_a_key_press_is_undone(gui_run):
     assert r["undo_protocol_restores"]
 
 
+def test_a_modal_fit_cancels_with_esc_and_fits_a_small_cloud(gui_run):
+    r = gui_run["results"]
+    assert r["fit_invoke_result"] == ["RUNNING_MODAL"] and r["fit_esc_nothing_made"]
+    small = r["fit_small"]
+    assert r["fit_small_invoke_result"] == ["RUNNING_MODAL"] and small is not None
+    assert small["active"] and small["colored"]
+    assert small["summary_angle"] == pytest.approx(60.0, abs=0.5)
+    assert math.degrees(small["contact_angle"]) == pytest.approx(small["summary_angle"], abs=1e-4)
+
+
 def test_the_example_runs_under_the_blender_binary(gui_run, tmp_path):
     """`blender -b -P examples/relax_droplet.py -- ...` with the add-on the window test installed."""
     env = dict(os.environ, BLENDER_USER_RESOURCES=str(gui_run["work"] / "profile"))
