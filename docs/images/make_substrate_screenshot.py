@@ -5,7 +5,7 @@ panel's substrate picker and the Substrate panel's legend, in a real Blender win
     xvfb-run -a -s "-screen 0 1500x1400x24" blender --python docs/images/make_substrate_screenshot.py -- OUT.png
 
 with the add-on installed and enabled in the profile (see tests/gui/test_gui_window.py for how).
-Shrink the result before committing it:  convert OUT.png -resize 60% substrate.png
+Crop and shrink the result before committing it:  convert OUT.png -crop 1220x1290+0+40 -resize 65% substrate.png
 """
 import math
 import subprocess

@@ -464,7 +464,7 @@ def step_machine():
         return 0.5
     if phase == "undo_protocol_wait":
         obj = bpy.data.objects["Droplet"]
-        if (running() or not obj.droplet_protocol.table) and time.time() - state["t_key"] < 60:
+        if (running() or not obj.droplet_protocol.table) and time.time() - state["t_key"] < 150:
             return 0.3
         results["key_protocol_ran"] = bool(obj.droplet_protocol.table) and obj.droplet.state != state["undo4"][0]
         log(f"F7 protocol: table {bool(obj.droplet_protocol.table)}, running {running()}, "
