@@ -39,6 +39,8 @@ from .solvers.equilibrium import EquilibriumSolver
 _RELEASE = 1e-4   # release when the one-sided slope exceeds this fraction of the pressure term
 _ROUNDS = 8        # active-set rounds per relaxation
 _ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
+_EDGE_CHECK = 25   # a slow inner solve is checked for points resting on edges this often (steps)
+_GIBBS_SLACK = 0.2  # degrees beyond a side's angle before an edge-pinned point leaves the edge
 
 
 class HysteresisRelaxation(Stepper):
@@ -80,16 +82,49 @@ class HysteresisRelaxation(Stepper):
         record = self.inner.step()
         self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
         residual = record.residual if record is not None else 0.0
-        if self.inner.done:
-            if self.inner.stalled and self.rounds < _ROUNDS and self._pin_on_edges():
+        slow = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0
+        if (self.inner.done and self.inner.stalled) or slow:
+            if self.rounds < _ROUNDS and self._pin_on_edges():
                 return residual
+        if self.inner.done:
             if not self.inner.converged:
                 self._finish(False, self.inner.message)
             elif self.edges_only:
-                self._finish(True, self.inner.message)
+                if not self._release_from_edges():
+                    self._finish(True, self.inner.message)
             else:
                 self._update_active_set()
         return residual
+
+    def _release_from_edges(self) -> bool:
+        """Release edge-pinned points whose angle left the Gibbs interval [theta_in, theta_out] of
+        their two sides (sampled a tenth of a spacing inside and outside); False when none did."""
+        pinned = self.released == 0
+        if not np.any(pinned) or self.rounds >= _ROUNDS:
+            return False
+        from .lofting_bases import lofting_bases
+        state, P = self.inner.state, self.inner.P
+        bases = lofting_bases(state.lofter)
+        _, sv = bases.control_sites
+        Bv = bases._basis(1, sv, 1)
+        Q, T = (Bv[0] @ P[-1])[:, :2], (Bv[1] @ P[-1])[:, :2]
+        out = np.stack([T[:, 1], -T[:, 0]], axis=1)
+        out /= np.linalg.norm(out, axis=1)[:, None]
+        step = 0.1 * self.inner.spacing
+        sub = state.physics.substrate
+        outside = sub.advancing_angle(*(Q + step * out).T)
+        inside = sub.receding_angle(*(Q - step * out).T)
+        su = (bases.at_control[0][1][-1] @ P.reshape(P.shape[0], -1)).reshape(-1, 3)  # d/du on u = 1
+        n = np.cross(su, Bv[1] @ P[-1])  # the outward normal there: theta = its angle to +z
+        theta = np.degrees(np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2]))
+        leave_out = pinned & (theta > np.maximum(outside, inside) + _GIBBS_SLACK)
+        leave_in = pinned & (theta < np.minimum(outside, inside) - _GIBBS_SLACK)
+        if not np.any(leave_out | leave_in):
+            return False
+        self.rounds += 1
+        self.released[leave_out | leave_in] = 1
+        self._restart(P, self.kind)
+        return True
 
     def _pin_on_edges(self) -> bool:
         """Pin the moving contact control points that rest on a step edge (see the module);
