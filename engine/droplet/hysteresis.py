@@ -98,7 +98,8 @@ class HysteresisRelaxation(Stepper):
 
     def _release_from_edges(self) -> bool:
         """Release edge-pinned points whose angle left the Gibbs interval [theta_in, theta_out] of
-        their two sides (sampled a tenth of a spacing inside and outside); False when none did."""
+        their two sides (the receding angle a tenth of a spacing inside, the advancing angle as far
+        outside); False when none did."""
         pinned = self.released == 0
         if not np.any(pinned) or self.rounds >= _ROUNDS:
             return False
@@ -117,8 +118,10 @@ class HysteresisRelaxation(Stepper):
         su = (bases.at_control[0][1][-1] @ P.reshape(P.shape[0], -1)).reshape(-1, 3)  # d/du on u = 1
         n = np.cross(su, Bv[1] @ P[-1])  # the outward normal there: theta = its angle to +z
         theta = np.degrees(np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2]))
-        leave_out = pinned & (theta > np.maximum(outside, inside) + _GIBBS_SLACK)
-        leave_in = pinned & (theta < np.minimum(outside, inside) - _GIBBS_SLACK)
+        # Gibbs: the line rests while theta_inside <= theta <= theta_outside; an edge whose inside is
+        # the less wettable side holds no line (both conditions fail there)
+        leave_out = pinned & (theta > outside + _GIBBS_SLACK)
+        leave_in = pinned & (theta < inside - _GIBBS_SLACK)
         if not np.any(leave_out | leave_in):
             return False
         self.rounds += 1
