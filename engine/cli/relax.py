@@ -203,14 +203,9 @@ def random_bumps(drop, amplitude: float, seed: int, count: int = 3):
 
 
 def summary_dict(solver, wall_s: float) -> dict:
-    d = solver.diagnostics.as_dict()
-    out = {k: d[k] for k in ("volume", "volume_rel_error", "energy", "apex_height", "base_radius",
-                             "contact_angle_deg", "mean_curvature")}
-    out.update(steps=solver.steps, converged=solver.converged, wall_s=wall_s, method=solver.method,
-               message=solver.message, target_volume=d["target_volume"], area_lv=d["area_lv"],
-               area_sl=d["area_sl"], young_laplace=d["young_laplace"], base_center=list(d["base_center"]),
-               base_area=d["area_sl"])
-    return out
+    """The JSON keys of a finished solver (shared with ``protocol``'s states)."""
+    from ..droplet.protocol import state_summary
+    return state_summary(solver, wall_s)
 
 
 def _solver(drop, args, options):
