@@ -126,3 +126,41 @@ def test_without_hysteresis_keys_results_equal_the_free_line():
     assert type(a) is type(b)
     assert a.diagnostics.energy == b.diagnostics.energy
     assert np.array_equal(a.state.points, b.state.points)
+
+
+def ring_reference(V, branch):
+    """(base radius, angle, energy) on a 120-degree ring (1 < r < 1.5) in a 60-degree background:
+    ``pinned`` on the inner edge, ``ring`` (a free 120 cap inside the ring), ``outside`` (a free
+    60 cap beyond it)."""
+    c60, c120 = 0.5, -0.5
+    if branch == "pinned":
+        h = cap_height(1.0, V)
+        return 1.0, cap_angle_deg(1.0, h), np.pi * (1 + h * h) - c60 * np.pi
+    theta = 120.0 if branch == "ring" else 60.0
+    a, h, R = cap_of_volume_angle(V, theta)
+    wet = c60 * np.pi + c120 * np.pi * (min(a, 1.5) ** 2 - 1) + (c60 * np.pi * (a * a - 2.25) if a > 1.5 else 0.0)
+    return a, theta, 2 * np.pi * R * h - wet
+
+
+@pytest.mark.slow
+def test_ring_followed_up_and_down_in_volume():
+    """Inflating: pinned on the inner edge until 120 deg, then a 120-degree cap on the ring; past
+    the outer edge (whose inside is less wettable: no rest) the line jumps out to the 60-degree
+    cap. Deflating: the 60-degree cap until it would end on the ring, then a jump back to the
+    inner edge. At V = 8 the two branches coexist; the deflated one is lower."""
+    s = substrate_from_dict({"young_angle": 60, "patches": [
+        {"shape": "ring", "center": [0, 0], "inner_radius": 1.0, "outer_radius": 1.5, "young_angle": 120}]})
+    start = spherical_cap(16, volume=2.0, contact_angle=90.0, contact_line="free").with_physics(substrate=s)
+    volumes = [2.0, 4.0, 6.0, 8.0, 20.0, 8.0, 3.0]
+    branches = ["pinned", "pinned", "ring", "ring", "outside", "outside", "pinned"]
+    proto = run_protocol(start, volumes)
+    assert proto.converged, proto.message
+    for st, V, b in zip(proto.states, volumes, branches):
+        a, theta, E = ring_reference(V, b)
+        assert abs(st["volume_rel_error"]) < VOLUME
+        assert st["base_radius"]["mean"] == pytest.approx(a, rel=RADIUS), (V, b)
+        assert st["contact_angle_deg"]["mean"] == pytest.approx(theta, abs=ANGLE), (V, b)
+        assert st["energy"] == pytest.approx(E, rel=ENERGY), (V, b)
+    up, down = proto.states[3]["energy"], proto.states[5]["energy"]
+    assert down < up
+    assert [j["volume"] for j in proto.jumps] == [20.0, 3.0]
