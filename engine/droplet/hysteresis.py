@@ -40,6 +40,7 @@ _RELEASE = 1e-4   # release when the one-sided slope exceeds this fraction of th
 _ROUNDS = 8        # active-set rounds per relaxation
 _ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
 _EDGE_CHECK = 25   # a slow inner solve is checked for points resting on edges this often (steps)
+_SETTLED = 1e-6    # relative energy gain over half a check interval below which the line has settled
 _GIBBS_SLACK = 0.2  # degrees beyond a side's angle before an edge-pinned point leaves the edge
 
 
@@ -82,7 +83,7 @@ class HysteresisRelaxation(Stepper):
         record = self.inner.step()
         self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
         residual = record.residual if record is not None else 0.0
-        slow = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0
+        slow = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0 and self._settled()
         if (self.inner.done and self.inner.stalled) or slow:
             if self.rounds < _ROUNDS and self._pin_on_edges():
                 return residual
@@ -95,6 +96,16 @@ class HysteresisRelaxation(Stepper):
             else:
                 self._update_active_set()
         return residual
+
+    def _settled(self) -> bool:
+        """Whether the inner solve has stopped gaining energy (the last _EDGE_CHECK // 2 steps lowered
+        it by less than _SETTLED relatively): a line still travelling must not be pinned on its way."""
+        history = self.inner.history
+        k = _EDGE_CHECK // 2
+        if len(history) <= k:
+            return False
+        old, new = history[-k - 1].energy, history[-1].energy
+        return old - new <= _SETTLED * abs(new)
 
     def _release_from_edges(self) -> bool:
         """Release edge-pinned points whose angle left the Gibbs interval [theta_in, theta_out] of
