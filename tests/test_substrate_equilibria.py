@@ -164,3 +164,25 @@ def test_ring_followed_up_and_down_in_volume():
     up, down = proto.states[3]["energy"], proto.states[5]["energy"]
     assert down < up
     assert [j["volume"] for j in proto.jumps] == [20.0, 3.0]
+
+
+@pytest.mark.parametrize("V", [0.005, 0.01])
+def test_square_patch_at_small_volume_against_linear_theory(V):
+    """A drop on a strongly wettable unit square patch at small volume rests on the square's
+    edges (Gibbs) and is a small perturbation of the flat square: z solves Laplace's equation
+    nabla^2 z = -p with z = 0 on the edges, so V = p J with J = 0.035144 the torsion integral of
+    the unit square, and A_lv - 1 = V^2 / (2 J) = 14.227 V^2; the angle at mid-edge is
+    |dz/dn| = 9.593 V (radians) and zero at the corners. Here on the square grid, whose boundary
+    is the patch outline (corners included: the polar grid's smooth line cannot have them)."""
+    from engine.droplet import make_solver, quartic_dome
+    from engine.droplet.diagnostics import contact_angles
+    solver = make_solver(quartic_dome(16, half_width=0.5, volume=V)).run()
+    assert solver.converged, solver.message
+    d = solver.diagnostics
+    assert abs(d.volume_rel_error) < VOLUME
+    assert (d.area_lv - 1.0) / V ** 2 == pytest.approx(14.227, rel=2e-3)
+    surface = solver.state.surface
+    (u0, u1), (v0, _) = surface.domain_u, surface.domain_v
+    mid_edge = contact_angles(surface, "square", (np.array([0.5 * (u0 + u1)]), np.array([v0])))[0]
+    assert mid_edge / V == pytest.approx(9.593, rel=2e-3)
+    assert d.contact_angle_deg["min"] < 0.1 * d.contact_angle_deg["max"]  # near the corners
