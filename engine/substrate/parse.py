@@ -168,8 +168,6 @@ def substrate_from_dict(d: dict, base_dir: str | None = None, defaults: dict | N
     _unknown(d, {"young_angle", "advancing_angle", "receding_angle", "patches", "base_dir", "topography"}, "")
     defaults = {k: v for k, v in (defaults or {}).items() if v is not None}
     background = _angles(d, "", defaults)
-    if background.young >= 180.0:
-        raise SubstrateError(f"young_angle (the background) must be < 180, got {background.young:g}")
     patches = d.get("patches", [])
     if not isinstance(patches, list):
         raise SubstrateError(f"patches must be a list, got {patches!r}")
