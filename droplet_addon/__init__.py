@@ -16,7 +16,7 @@ def register() -> None:
     properties.register()
     for cls in _CLASSES:
         bpy.utils.register_class(cls)
-    substrate.register()  # after the droplet panels: theirs come below them
+    substrate.register()  # their panels sit between the droplet panels by bl_order
     protocol.register()
     scan.register()
     handlers.register()
