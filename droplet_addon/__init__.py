@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import handlers, operators, panel, properties
+from . import handlers, operators, panel, properties, protocol, scan, substrate
 
 _CLASSES = (*operators.CLASSES, *panel.CLASSES)
 
@@ -16,11 +16,17 @@ def register() -> None:
     properties.register()
     for cls in _CLASSES:
         bpy.utils.register_class(cls)
+    substrate.register()  # their panels sit between the droplet panels by bl_order
+    protocol.register()
+    scan.register()
     handlers.register()
 
 
 def unregister() -> None:
     handlers.unregister()
+    scan.unregister()
+    protocol.unregister()
+    substrate.unregister()
     for cls in reversed(_CLASSES):
         bpy.utils.unregister_class(cls)
     properties.unregister()

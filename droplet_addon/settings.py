@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 from . import engine_link, limits
+from .substrate import link as substrate_link
 
 
 def physics_from(values) -> dict:
@@ -35,8 +36,11 @@ def check(values) -> None:
 
 
 def physics_changes(obj) -> dict:
-    """The solver-facing physics from the object's settings, checked."""
-    return physics_from(obj.droplet)
+    """The solver-facing physics from the object's settings, checked, with the droplet's substrate
+    (the picked Substrate object's map, or the hysteresis angles on a uniform one)."""
+    changes = physics_from(obj.droplet)
+    changes.update(substrate_link.physics_changes(obj))
+    return changes
 
 
 def solver_options(obj) -> dict:

@@ -15,7 +15,12 @@ any exception is printed (a traceback in the log fails the test) and recorded.
 5. undo for real: a single step from a key press (F5, bound to droplet.step here: operators run
    from events push undo steps, calls from a timer do not), Ctrl+Z brings the state back, and
    stepping again gives the same result up to rounding (no stale cache);
-6. a second run, cancelled with a right-click, restores too.
+6. a second run, cancelled with a right-click, restores too;
+7. a drop relaxed on a preset substrate (a wettable disk on a repellent plane), screenshot;
+8. a modal protocol cancelled with Esc restores exactly; a protocol run from a key press (F7)
+   is undone by Ctrl+Z;
+9. a modal fit of a 150 000-point cloud cancelled with Esc makes nothing; a small one fits to
+   the end (a new active droplet, the scan coloured).
 """
 import json
 import math
@@ -105,6 +110,19 @@ def record_status_texts():
     relax._status = recording
 
 
+def record_failures():
+    """Keep the messages the protocol and fit operators refuse with (a modal report is not printed)."""
+    results["refusals"] = []
+    for name in ("protocol.operators", "scan.operators"):
+        module = sys.modules[f"{MODULE}.droplet_addon.{name}"]
+        original = module.fail
+
+        def recording(op, exc, original=original):
+            results["refusals"].append(f"{op.bl_idname}: {exc}")
+            return original(op, exc)
+        module.fail = recording
+
+
 def state_difference(a: dict, b: dict) -> float:
     """Largest difference between two stored droplet states: numbers compared as arrays, the rest
     must be equal (else infinity)."""
@@ -150,9 +168,12 @@ def step_machine():
             finish(False)
             return None
         record_status_texts()
+        record_failures()
         bpy.types.DROPLET_PT_create.append(_mark("create"))
         keymap = bpy.context.window_manager.keyconfigs.addon.keymaps.new("3D View", space_type="VIEW_3D")
         keymap.keymap_items.new("droplet.step", "F5", "PRESS")  # a real key event runs an operator
+        item = keymap.keymap_items.new("droplet.protocol", "F7", "PRESS")  # and a protocol (phase 8)
+        item.properties.volumes = "2.0944,2.4"
         bpy.types.DROPLET_PT_run.append(_mark("run"))
         with override():
             bpy.ops.object.select_all(action="SELECT")
@@ -350,6 +371,165 @@ def step_machine():
         results["right_click_restores"] = (not running()) and bool(np.array_equal(mesh_co(obj), co)) \
             and obj.droplet.state == st
         results["phases"].append("right-click checked")
+        state["phase"] = "substrate"
+        return 0.2
+    if phase == "substrate":  # a drop relaxed on a preset substrate (a wettable disk on a repellent plane)
+        obj = bpy.data.objects["Droplet"]
+        with override():
+            bpy.ops.droplet.reset()
+            assert bpy.ops.droplet.substrate_add(preset="DISK", radius=1.5, patch_angle=math.radians(60.0),
+                                                 background_angle=math.radians(120.0), size=2.5,
+                                                 resolution=256) == {"FINISHED"}
+            result = bpy.ops.droplet.relax(contact_line="FREE", young_angle=math.radians(90.0),
+                                           tolerance=1e-7, max_steps=2000)
+        obj = bpy.data.objects["Droplet"]
+        sub = obj.droplet_wetting.substrate
+        results["substrate"] = {
+            "relax_result": sorted(result), "name": sub.name if sub else None,
+            "vertices": len(sub.data.vertices) if sub else 0,
+            "legend_deg": [math.degrees(sub.droplet_substrate.legend_low),
+                           math.degrees(sub.droplet_substrate.legend_high)] if sub else None,
+            "state_substrate": json.loads(obj.droplet.state).get("substrate"),
+            "contact_angle": obj.droplet.contact_angle, "converged": obj.droplet.converged,
+            "contact_angle_is_radians": obj.droplet.bl_rna.properties["contact_angle"].subtype == "ANGLE"}
+        area.spaces.active.shading.type = "SOLID"
+        area.spaces.active.shading.color_type = "VERTEX"
+        with override():
+            bpy.ops.view3d.view_all()
+        area.tag_redraw()
+        state["phase"] = "substrate_shot"
+        return 1.0
+    if phase == "substrate_shot":
+        shot = SHOT.replace(".png", "_substrate.png")
+        with override():
+            bpy.ops.screen.screenshot(filepath=shot)
+        results["substrate_screenshot"] = shot
+        results["phases"].append("relaxed on a substrate")
+        state["phase"] = "protocol"
+        return 0.2
+    if phase == "protocol":  # a modal protocol cancelled with Esc restores exactly
+        obj = bpy.data.objects["Droplet"]
+        state["before3"] = {"co": mesh_co(obj), "state": obj.droplet.state, "table": obj.droplet_protocol.table,
+                            "message": obj.droplet.message}
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        with override():
+            result = bpy.ops.droplet.protocol("INVOKE_DEFAULT", volumes="2.2,3,4,5,6,7,8", tolerance=1e-14,
+                                              max_steps=100000, budget_ms=4.0)
+        results["protocol_invoke_result"] = sorted(result)
+        state["phase"] = "protocol_wait"
+        state["last"] = state["before3"]["co"]
+        state["changes"] = 0
+        state["t_invoke"] = time.time()
+        return 0.05
+    if phase == "protocol_wait":
+        obj = bpy.data.objects["Droplet"]
+        co = mesh_co(obj)
+        state["changes"] += int(not np.array_equal(co, state["last"]))
+        state["last"] = co
+        if not running():
+            results["errors"].append(f"the protocol ended before Esc ({state['changes']} changes)")
+            finish(False)
+            return None
+        if state["changes"] >= 3 or time.time() - state["t_invoke"] > WAIT_LIMIT_S:
+            results["protocol_changes_before_esc"] = state["changes"]
+            xdo("key", "Escape")
+            state["phase"] = "protocol_check"
+            state["esc_at"] = time.time()
+            return 0.3
+        return 0.05
+    if phase == "protocol_check":
+        if running() and time.time() - state["esc_at"] < 5:
+            return 0.2
+        obj = bpy.data.objects["Droplet"]
+        b = state["before3"]
+        results["protocol_esc_restores"] = {
+            "running": running(), "co": bool(np.array_equal(mesh_co(obj), b["co"])),
+            "state": obj.droplet.state == b["state"], "table": obj.droplet_protocol.table == b["table"],
+            "message": obj.droplet.message == b["message"]}
+        results["phases"].append("protocol esc checked")
+        state["phase"] = "undo_protocol"
+        return 0.2
+    if phase == "undo_protocol":  # a protocol from a key press (F7) finishes, then Ctrl+Z undoes it
+        obj = bpy.data.objects["Droplet"]
+        with override():
+            bpy.ops.ed.undo_push(message="before the protocol")
+        state["undo4"] = (obj.droplet.state, obj.droplet_protocol.table)
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        xdo("key", "F7")
+        log("sent F7 (droplet.protocol)")
+        state["phase"] = "undo_protocol_wait"
+        state["t_key"] = time.time()
+        return 0.5
+    if phase == "undo_protocol_wait":
+        obj = bpy.data.objects["Droplet"]
+        if (running() or not obj.droplet_protocol.table) and time.time() - state["t_key"] < 150:
+            return 0.3
+        results["key_protocol_ran"] = bool(obj.droplet_protocol.table) and obj.droplet.state != state["undo4"][0]
+        log(f"F7 protocol: table {bool(obj.droplet_protocol.table)}, running {running()}, "
+            f"{time.time() - state['t_key']:.1f} s")
+        results["key_protocol_keys"] = len(obj.data.shape_keys.key_blocks) if obj.data.shape_keys else 0
+        xdo("key", "ctrl+z")
+        state["phase"] = "undo_protocol_check"
+        state["t_key"] = time.time()
+        return 0.5
+    if phase == "undo_protocol_check":
+        obj = bpy.data.objects.get("Droplet")
+        if (obj is None or obj.droplet.state != state["undo4"][0]) and time.time() - state["t_key"] < 5:
+            return 0.2
+        results["undo_protocol_restores"] = obj is not None and obj.droplet.state == state["undo4"][0] \
+            and obj.droplet_protocol.table == state["undo4"][1]
+        results["phases"].append("protocol undo checked")
+        state["phase"] = "fit"
+        return 0.2
+    if phase in ("fit", "fit_small"):  # a big cloud fitted modally and cancelled; then a small one to the end
+        synthetic = sys.modules.get(f"{MODULE}.engine.fit.synthetic") or __import__(
+            f"{MODULE}.engine.fit.synthetic", fromlist=["spherical_cap_scan"])
+        big = phase == "fit"
+        pts = synthetic.spherical_cap_scan(60.0, n_drop=150_000 if big else 4000, sigma=0.002, seed=3)
+        name = "Big Cloud" if big else "Small Cloud"
+        mesh = bpy.data.meshes.new(name)
+        mesh.vertices.add(len(pts))
+        mesh.vertices.foreach_set("co", pts.astype(np.float32).ravel())
+        scan = bpy.data.objects.new(name, mesh)
+        bpy.context.scene.collection.objects.link(scan)
+        for o in bpy.context.view_layer.objects:
+            o.select_set(False)
+        scan.select_set(True)
+        bpy.context.view_layer.objects.active = scan
+        state["objects_before_fit"] = set(bpy.data.objects.keys())
+        x, y = screen_xy(window, region)
+        xdo("mousemove", x, y)
+        with override():
+            result = bpy.ops.droplet.fit("INVOKE_DEFAULT")
+        results[f"{phase}_invoke_result"] = sorted(result)
+        state["phase"] = f"{phase}_wait"
+        state["t_invoke"] = time.time()
+        return 1.0 if big else 0.3
+    if phase == "fit_wait":
+        xdo("key", "Escape")
+        state["phase"] = "fit_check"
+        state["esc_at"] = time.time()
+        return 2.0
+    if phase == "fit_check":
+        scan = bpy.data.objects["Big Cloud"]
+        results["fit_esc_nothing_made"] = set(bpy.data.objects.keys()) == state["objects_before_fit"] \
+            and "fit_distance" not in scan.data.attributes
+        results["phases"].append("fit esc checked")
+        state["phase"] = "fit_small"
+        return 0.2
+    if phase == "fit_small_wait":
+        made = set(bpy.data.objects.keys()) - state["objects_before_fit"]
+        if not made and time.time() - state["t_invoke"] < 60:
+            return 0.3
+        drop = bpy.data.objects.get("Small Cloud Droplet")
+        results["fit_small"] = None if drop is None else {
+            "active": bpy.context.view_layer.objects.active == drop,
+            "contact_angle": drop.droplet.contact_angle,
+            "summary_angle": json.loads(drop.droplet_fit.summary)["contact_angle_deg"]["mean"],
+            "colored": "fit_distance_color" in bpy.data.objects["Small Cloud"].data.attributes}
+        results["phases"].append("fit checked")
         finish(True)
         return None
     raise RuntimeError(f"unknown phase {phase}")
