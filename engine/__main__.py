@@ -3,4 +3,7 @@ import sys
 
 from .cli import main
 
-sys.exit(main())
+# Guarded: a sweep's Dask workers are spawned processes that import this module again as
+# ``__mp_main__``; they must not run the command line.
+if __name__ == "__main__":
+    sys.exit(main())
