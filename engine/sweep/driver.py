@@ -27,6 +27,10 @@ DASK_MISSING = ("the sweep runs on Dask, which is not installed: pip install 'da
                 "(the project's sweep extra), or pass --workers 0 to run the cases one by one here")
 # One BLAS/OpenMP thread per worker process, set before a worker is spawned (numpy reads them once).
 SINGLE_THREADED = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+# One case at a time per worker thread (Dask's default queues a second one on the worker): when a
+# worker dies, Dask blames every case the worker held, and an innocent queued case would count
+# a death against it. Cases take tenths of a second and more, so nothing is lost by not queueing.
+LOCAL_SCHEDULER = {"distributed.scheduler.worker-saturation": 1.0}
 
 
 @dataclass(frozen=True)
@@ -107,8 +111,9 @@ def _on_dask(cases: list[Case], execute, workers: int | None, scheduler: str | N
 
     if scheduler is None:
         os.environ.update(SINGLE_THREADED)  # read by each worker's Nanny before it spawns the process
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+        with dask.config.set(LOCAL_SCHEDULER):
+            cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                   processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
         client = Client(cluster)
     else:
         cluster = None
@@ -124,8 +129,8 @@ def _on_dask(cases: list[Case], execute, workers: int | None, scheduler: str | N
             case = by_key[future.key]
             try:
                 row = future.result()
-            except KilledWorker:
-                attempts = int(dask.config.get("distributed.scheduler.allowed-failures")) + 1
+            except KilledWorker as exc:
+                attempts = exc.allowed_failures + 1
                 row = case_row(case.index, case.options, f"worker died: each of the {attempts} workers that "
                                "ran the case died (Dask's KilledWorker)", None)
             except Exception as exc:  # noqa: BLE001 - an error of the task itself: recorded, the sweep goes on

@@ -1,0 +1,52 @@
+"""Shared by the sweep tests: small specs and the serial reference (the command run by itself)."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+# The key whose value differs between two runs of the same case: the run's own wall time.
+TIMING_KEYS = ("wall_s",)
+
+SIX_CASES = {"command": "relax", "fixed": {"contact_line": "free", "grid": 12},
+             "vary": {"volume": [0.5, 1.5, 3.0], "young_angle": [60, 115]}}
+
+
+def write_spec(folder: Path, spec: dict, name: str = "spec.json") -> Path:
+    path = folder / name
+    path.write_text(json.dumps(spec))
+    return path
+
+
+def engine(*args, cwd=ROOT, timeout=300, **kwargs) -> subprocess.CompletedProcess:
+    """``python -m engine ARGS`` in a fresh interpreter."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    return subprocess.run([sys.executable, "-m", "engine", *map(str, args)], capture_output=True, text=True,
+                          cwd=cwd, env=env, timeout=timeout, **kwargs)
+
+
+def serial_results(argvs: list[list[str]]) -> list[dict]:
+    """Each command line run on its own as ``python -m engine ARGV --json`` (two at a time), its JSON."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    out = []
+    for start in range(0, len(argvs), 2):
+        procs = [subprocess.Popen([sys.executable, "-m", "engine", *argv, "--json"], stdout=subprocess.PIPE,
+                                  stderr=subprocess.PIPE, text=True, cwd=ROOT, env=env)
+                 for argv in argvs[start:start + 2]]
+        for proc in procs:
+            stdout, stderr = proc.communicate(timeout=300)
+            assert proc.returncode == 0, stderr
+            out.append(json.loads(stdout.strip().splitlines()[-1]))
+    return out
+
+
+def flat(result: dict, prefix: str = "") -> dict:
+    """Nested JSON flattened by dots (written here, not taken from engine.sweep)."""
+    out = {}
+    for key, value in result.items():
+        if isinstance(value, dict):
+            out.update(flat(value, f"{prefix}{key}."))
+        else:
+            out[f"{prefix}{key}"] = value
+    return out
