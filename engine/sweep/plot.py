@@ -3,7 +3,7 @@
 Two varied options: a map, the first option along x, the second along y, one cell per case
 coloured by the result (numeric options on their own scale, others as labelled categories); cells
 of failed cases stay grey, cases that did not converge are crossed. One varied option: a line.
-Further varied options are held at their first value (the title says so).
+Further varied options are held at their first value; the title names them and the fixed options.
 """
 from __future__ import annotations
 
@@ -69,8 +69,9 @@ def plot_results(spec: SweepSpec, results: str | Path, path: str | Path, key: st
     fig = Figure(figsize=(6.4, 4.8), dpi=110, layout="constrained")
     ax = fig.add_subplot()
     title = f"{spec.command}: {key}"
-    if held:
-        title += "\n(" + ", ".join(f"{n} = {spec.vary[n][0]}" for n in held) + ")"
+    shown = {**spec.fixed, **{n: spec.vary[n][0] for n in held}}
+    if shown:
+        title += "\n" + ", ".join(f"{n} = {v}" for n, v in shown.items())
     ax.set_title(title, fontsize=10)
     if len(names) == 1:
         _line(ax, names[0], axes_values[0], cells, key)
