@@ -14,9 +14,9 @@ import sys
 from contextlib import redirect_stderr, redirect_stdout
 from dataclasses import dataclass
 
-from . import loft_table, relax, sweep
+from . import fit, loft_table, relax, sweep
 
-COMMANDS = (relax, loft_table, sweep)
+COMMANDS = (relax, loft_table, fit, sweep)
 
 
 class _Parser(argparse.ArgumentParser):
