@@ -50,3 +50,20 @@ def flat(result: dict, prefix: str = "") -> dict:
         else:
             out[f"{prefix}{key}"] = value
     return out
+
+
+def assert_row_is_the_run(row: dict, result: dict, options) -> None:
+    """Every value of the command's JSON is in the row exactly (floats compared with ==), by its dotted
+    name (``result.KEY`` where KEY is also an option's name), lists as JSON text; timings left out."""
+    for key, value in flat(result).items():
+        if key in TIMING_KEYS:
+            continue
+        cell = row[f"result.{key}" if key in options else key]
+        if isinstance(value, bool):
+            assert str(cell).lower() == str(value).lower(), (key, cell, value)
+        elif isinstance(value, (int, float)):
+            assert float(cell) == value, (key, cell, value)  # exact: CSV keeps floats by repr
+        elif isinstance(value, list):
+            assert json.loads(cell) == value, key
+        else:
+            assert str(cell) == str(value), key

@@ -7,12 +7,13 @@ import os
 from pathlib import Path
 
 import pytest
-from sweep_helpers import SIX_CASES, TIMING_KEYS, engine, flat, serial_results, write_spec
+from sweep_helpers import SIX_CASES, assert_row_is_the_run, engine, serial_results, write_spec
 
 from engine.sweep import expand_cases, parse_spec, read_rows, run_case, run_sweep
 from engine.sweep.driver import LOCAL_SCHEDULER
 
 dask = pytest.importorskip("dask")
+OPTIONS = [*SIX_CASES["fixed"], *SIX_CASES["vary"]]
 distributed = pytest.importorskip("dask.distributed")
 
 
@@ -21,21 +22,6 @@ def serial():
     """The six cases as serial runs of the command, each in its own interpreter, by case number."""
     cases = expand_cases(parse_spec(SIX_CASES))
     return dict(zip((c.index for c in cases), serial_results([list(c.argv) for c in cases])))
-
-
-def assert_row_is_the_run(row: dict, result: dict) -> None:
-    """Every number of the command's JSON is in the row exactly (not approximately), by its dotted name."""
-    for key, value in flat(result).items():
-        column = f"result.{key}" if key in ("volume",) else key
-        if key in TIMING_KEYS:
-            continue
-        cell = row[column]
-        if isinstance(value, bool):
-            assert str(cell) in ("True", "true"), (key, cell) if value else str(cell) in ("False", "false")
-        elif isinstance(value, (int, float)):
-            assert float(cell) == value, (key, cell, value)  # exact: CSV keeps floats by repr
-        else:
-            assert str(cell) == str(value), key
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +45,7 @@ def test_six_cases_on_two_workers_equal_serial_runs(tmp_path, serial):
     assert sorted(int(r["case"]) for r in rows) == list(range(6))
     for row in rows:
         assert row["status"] == "ok"
-        assert_row_is_the_run(row, serial[int(row["case"])])
+        assert_row_is_the_run(row, serial[int(row["case"])], OPTIONS)
         assert (float(row["volume"]), int(row["young_angle"])) == (
             SIX_CASES["vary"]["volume"][int(row["case"]) // 2], SIX_CASES["vary"]["young_angle"][int(row["case"]) % 2])
 
@@ -89,7 +75,7 @@ def test_a_worker_killed_mid_sweep_has_its_case_run_again(tmp_path, serial, loca
     assert sorted(rows) == list(range(6))
     for index, row in rows.items():
         assert row["status"] == "ok"
-        assert_row_is_the_run(row, serial[index])
+        assert_row_is_the_run(row, serial[index], OPTIONS)
 
 
 def test_a_case_that_kills_every_worker_is_recorded_and_the_sweep_goes_on(tmp_path, local_cluster):

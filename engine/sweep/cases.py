@@ -62,23 +62,24 @@ def expand_cases(spec: SweepSpec) -> list[Case]:
             raise SpecError(f"{where[key]}: {exc}") from None
     sources, paths = _sources(spec, options, where)
     fixed = {k: sources[k].original if k in sources else _absolute(spec.base_dir, v) for k, v in spec.fixed.items()}
-    first = {**fixed, **{k: values[0] for k, values in spec.vary.items()}}
+    vary = {k: [_absolute(spec.base_dir, v) for v in values] for k, values in spec.vary.items()}
+    first = {**fixed, **{k: values[0] for k, values in vary.items()}}
     _check_parse(options, spec, first, where)
-    for key, values in spec.vary.items():
+    for key, values in vary.items():
         for i, value in enumerate(values[1:], start=1):
             message = options.parse_error(_argv(options, {**first, key: value}))
             if message is not None:
-                raise SpecError(f"vary.{key}[{i}] = {json.dumps(value)}: {message}")
+                raise SpecError(f"vary.{key}[{i}] = {json.dumps(spec.vary[key][i])}: {message}")
     _check_documents(spec, options, sources, paths, first)
 
     cases = []
-    for index, combination in enumerate(itertools.product(*spec.vary.values())):
-        chosen = {**fixed, **dict(zip(spec.vary, combination))}
+    for index, picks in enumerate(itertools.product(*(range(len(v)) for v in vary.values()))):
+        chosen = {**fixed, **{k: vary[k][i] for k, i in zip(vary, picks)}}
         argv = _argv(options, chosen)
         documents = tuple(Document(argv.index(f"{s.flag}={s.original}"), s.flag, s.original,
                                    _apply(s, paths, chosen)) for s in sources.values())
-        cases.append(Case(index, {k: spec.fixed.get(k, chosen[k]) for k in spec.option_names},
-                          tuple(argv), documents))
+        spelled = {**spec.fixed, **{k: spec.vary[k][i] for k, i in zip(vary, picks)}}  # as the spec writes them
+        cases.append(Case(index, spelled, tuple(argv), documents))
     return cases
 
 
