@@ -8,6 +8,7 @@ printed (the sweep runs its cases with it, so a case is exactly a run of the com
 from __future__ import annotations
 
 import argparse
+import functools
 import io
 import json
 import sys
@@ -74,8 +75,7 @@ def run_command(argv: list[str]) -> CommandResult:
     looping over many runs goes on.
     """
     argv = [str(a) for a in argv]
-    parser = command_parsers().get(argv[0]) if argv else None
-    if parser is not None and "--json" in parser._option_string_actions and "--json" not in argv:
+    if argv and argv[0] in _commands_with_json() and "--json" not in argv:
         argv.append("--json")
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
@@ -88,6 +88,11 @@ def run_command(argv: list[str]) -> CommandResult:
                   f"{str(exc).splitlines()[0] if str(exc) else ''}", file=sys.stderr)
             code = 1
     return CommandResult(code, _last_json(out.getvalue()), None if code == 0 else _last_error(err.getvalue()))
+
+
+@functools.lru_cache(maxsize=1)
+def _commands_with_json() -> frozenset:
+    return frozenset(name for name, p in command_parsers().items() if "--json" in p._option_string_actions)
 
 
 def _last_json(text: str) -> dict | None:
