@@ -175,3 +175,16 @@ def test_a_value_inside_a_file_needs_the_file_and_an_option_that_takes_it(tmp_pa
     spec["vary"] = {"substrate.patches[1].radius": [0.5]}
     with pytest.raises(SpecError, match=r"patches\[1\] does not exist \(patches has 1 entries\)"):
         cases_of(spec)
+
+
+def test_dask_stays_out_of_the_extension_and_out_of_the_engine_until_a_sweep_runs():
+    from addon_build.wheels import manifest_wheels
+    wheels = manifest_wheels(ROOT / "blender_manifest.toml")
+    assert wheels and not [w for w in wheels if w.lower().startswith(("dask", "distributed", "pyarrow"))]
+    code = ("import sys, engine.cli, engine.sweep\n"
+            "from engine.sweep import expand_cases, parse_spec\n"
+            f"expand_cases(parse_spec({SIX_CASES!r}))\n"
+            "print(sorted(m for m in ('dask', 'distributed', 'pyarrow', 'matplotlib') if m in sys.modules))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "[]"
