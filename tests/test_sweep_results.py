@@ -35,19 +35,20 @@ def data_lines(path):
 def test_resume_after_an_interrupted_run(tmp_path):
     spec = write_spec(tmp_path, SIX_CASES)
     out = tmp_path / "results.csv"
-    proc = subprocess.Popen([sys.executable, "-m", "engine", "sweep", str(spec), "--out", str(out), "--workers", "0"],
+    pytest.importorskip("dask.distributed")
+    proc = subprocess.Popen([sys.executable, "-m", "engine", "sweep", str(spec), "--out", str(out), "--workers", "2"],
                             cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(ROOT)}, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 120
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 180
     while len(data_lines(out)) < 2 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)  # Ctrl-C
+    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C at a terminal: the sweep and its Dask workers get it
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 3, stderr
     before = data_lines(out)
     assert 2 <= len(before) < 6, "the run was to be interrupted part way"
-    assert "run again with --resume to go on" in stderr
-    assert "Traceback" not in stderr
+    assert stderr.strip().splitlines()[-1].endswith("run again with --resume to go on")
+    assert "Traceback" not in stderr  # the workers leave Ctrl-C to the sweep
 
     again = engine("sweep", spec, "--out", out, "--workers", "0")
     assert again.returncode == 2 and "exists: pass --resume" in again.stderr  # never overwritten by mistake
@@ -61,8 +62,7 @@ def test_resume_after_an_interrupted_run(tmp_path):
     rows = read_rows(out)
     assert sorted(int(r["case"]) for r in rows) == list(range(6))
     check_free_caps(rows)
-    done = engine("sweep", spec, "--out", out, "--workers", "0", "--resume", "--json")
-    assert json.loads(done.stdout.strip().splitlines()[-1])["ran"] == 0
+    assert run_sweep(parse_spec(SIX_CASES), out, workers=0, resume=True).ran == 0
 
 
 def test_a_half_written_last_line_is_run_again(tmp_path):

@@ -11,8 +11,11 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
+import threading
 import time
 import uuid
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from typing import Callable, Iterator
 
@@ -103,6 +106,21 @@ def run_sweep(spec: SweepSpec, out, *, workers: int | None = None, scheduler: st
                        counts["failed"], str(out), time.perf_counter() - start, interrupted)
 
 
+@contextmanager
+def _ctrl_c_left_to_us():
+    """Worker processes spawned inside this block ignore SIGINT (they inherit it): a Ctrl-C at the
+    terminal reaches the whole process group, and only this process should act on it (stop, close
+    the cluster, keep the rows), not every worker with a traceback of its own."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _on_dask(cases: list[Case], execute, workers: int | None, scheduler: str | None) -> Iterator[dict]:
     """The rows of ``cases`` as their Dask tasks finish; the cluster (if started here) closes at the end."""
     import dask
@@ -111,7 +129,7 @@ def _on_dask(cases: list[Case], execute, workers: int | None, scheduler: str | N
 
     if scheduler is None:
         os.environ.update(SINGLE_THREADED)  # read by each worker's Nanny before it spawns the process
-        with dask.config.set(LOCAL_SCHEDULER):
+        with dask.config.set(LOCAL_SCHEDULER), _ctrl_c_left_to_us():
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                    processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
         client = Client(cluster)
