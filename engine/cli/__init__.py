@@ -84,7 +84,7 @@ def run_command(argv: list[str]) -> CommandResult:
         except SystemExit as exc:  # argparse's bad-input exit
             code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
         except Exception as exc:  # noqa: BLE001 - a bug in a command: reported, not raised
-            print(f"python -m engine {argv[0] if argv else ''}: error: {type(exc).__name__}: "
+            print(f"python -m {__name__.rpartition('.')[0]} {argv[0] if argv else ''}: error: {type(exc).__name__}: "
                   f"{str(exc).splitlines()[0] if str(exc) else ''}", file=sys.stderr)
             code = 1
     return CommandResult(code, _last_json(out.getvalue()), None if code == 0 else _last_error(err.getvalue()))
@@ -111,5 +111,5 @@ def _last_error(text: str) -> str:
     if not lines:
         return "no error message"
     line = lines[-1]
-    marker = ": error: "
-    return line.split(marker, 1)[1] if line.startswith("python -m engine") and marker in line else line
+    marker = ": error: "  # "python -m engine relax: error: ..." under whichever name the engine runs
+    return line.split(marker, 1)[1] if line.startswith("python -m ") and marker in line else line
