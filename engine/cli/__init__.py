@@ -15,9 +15,9 @@ import sys
 from contextlib import redirect_stderr, redirect_stdout
 from dataclasses import dataclass
 
-from . import fit, loft_table, relax, sweep
+from . import fit, loft_table, protocol, relax, sweep
 
-COMMANDS = (relax, loft_table, fit, sweep)
+COMMANDS = (relax, loft_table, protocol, fit, sweep)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,222 @@
+"""Contact-angle hysteresis: an active set on the contact line's control points.
+
+A contact-line point stays while theta_R <= theta <= theta_A of its region, advances (wets) at
+theta_A and recedes at theta_R. The energy of a quasi-static step is not smooth where the line
+was (the incremental energy has a kink there), so instead of a smooth minimisation across the
+kink the relaxation iterates an active set on the last control row of the polar grid (the
+contact curve's control polygon):
+
+1. every contact control point starts pinned where the previous state left it; the rest relax;
+2. at that equilibrium (pressure lam), a pinned point j is released to advance when moving it
+   outward lowers the Lagrangian with the advancing angle's wetting term,
+   dE_A/dw_j - lam dV/dw_j < 0, and to recede when moving it inward does with the receding angle's;
+3. released points move freely (``wetting_kind`` advancing or receding: that side's angle on
+   every region; the exact wetting integral keeps step edges sharp, so a line reaching an edge
+   stops on it by itself - Gibbs); one that ends on the wrong side of its pin (advancing points
+   inward, receding ones outward) is put back and pinned;
+4. repeat until no point changes state. A step releases advancing points first; should some
+   points want to recede at the same time, they are released in the next round.
+
+Step edges (Gibbs): the exact wetting integral has a kink where the line crosses an edge, and
+a quasi-Newton line search stalls there once the line rests on it. When the inner solver stalls,
+the contact control points whose curve point lies within ``_ON_EDGE`` grid spacings of an edge
+are pinned where they are, and the rest relaxes on (a line on an edge takes any angle between its
+sides'). The same runs on a patterned substrate without hysteresis (``edges_only``).
+
+Without hysteresis on a uniform substrate none of this runs: the plain free line is relaxed
+(``protocol.make_relaxation``), and the numbers equal those of a free line.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .dofs import NormalDofs
+from .energy import EnergyModel
+from .model import Droplet
+from .solvers.base import Stepper
+from .solvers.equilibrium import EquilibriumSolver
+
+_RELEASE = 1e-4   # release when the one-sided slope exceeds this fraction of the pressure term
+_ROUNDS = 8        # active-set rounds per relaxation
+_ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
+_EDGE_CHECK = 25   # a slow inner solve is checked for points resting on edges this often (steps)
+_GIBBS_SLACK = 0.2  # degrees beyond a side's angle before an edge-pinned point leaves the edge
+
+
+class HysteresisRelaxation(Stepper):
+    """Relax a free-line droplet on a substrate with hysteresis from its current (pinned) line.
+
+    ``step()`` advances the current inner solver by one iteration; between inner solves the
+    active set is updated. ``released``: per azimuth, 0 pinned, +1 advancing, -1 receding.
+    """
+
+    method = "hysteresis"
+
+    def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7, **options):
+        if droplet.physics.pinned or droplet.layout != "polar" or droplet.physics.substrate is None:
+            raise ValueError("hysteresis: needs a polar grid with a free line on a substrate")
+        super().__init__(droplet, max_steps, tol)
+        self.options = options
+        n = droplet.shape[1]
+        self.edges_only = not droplet.physics.substrate.has_hysteresis
+        self.released = np.ones(n, dtype=int) if self.edges_only else np.zeros(n, dtype=int)
+        self.rounds = 0
+        self._pins = droplet.control_points[-1].copy()  # where each point was pinned
+        self._start_inner(droplet, "young")
+        self.start = self.inner.start
+
+    def _start_inner(self, droplet: Droplet, kind: str) -> None:
+        """A solver for the current active set: a pinned line when every point is pinned, a free
+        one when none is (both the tuned paths, with resampling), masked points otherwise."""
+        budget = max(1, self.max_steps - self.steps)
+        pinned = self.released == 0
+        if np.all(pinned):
+            drop, mask = droplet.with_physics(contact_line="pinned", wetting_kind="young"), None
+        else:
+            drop = droplet.with_physics(contact_line="free", wetting_kind=kind)
+            mask = None if not np.any(pinned) else pinned
+        self.inner = EquilibriumSolver(drop, max_steps=budget, tol=self.tol, pinned_points=mask, **self.options)
+        self.kind = kind
+
+    def _advance(self) -> float:
+        record = self.inner.step()
+        self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
+        residual = record.residual if record is not None else 0.0
+        slow = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0
+        if (self.inner.done and self.inner.stalled) or slow:
+            if self.rounds < _ROUNDS and self._pin_on_edges():
+                return residual
+        if self.inner.done:
+            if not self.inner.converged:
+                self._finish(False, self.inner.message)
+            elif self.edges_only:
+                if not self._release_from_edges():
+                    self._finish(True, self.inner.message)
+            else:
+                self._update_active_set()
+        return residual
+
+    def _release_from_edges(self) -> bool:
+        """Release edge-pinned points whose angle left the Gibbs interval [theta_in, theta_out] of
+        their two sides (the receding angle a tenth of a spacing inside, the advancing angle as far
+        outside); False when none did."""
+        pinned = self.released == 0
+        if not np.any(pinned) or self.rounds >= _ROUNDS:
+            return False
+        from .lofting_bases import lofting_bases
+        state, P = self.inner.state, self.inner.P
+        bases = lofting_bases(state.lofter)
+        _, sv = bases.control_sites
+        Bv = bases._basis(1, sv, 1)
+        Q, T = (Bv[0] @ P[-1])[:, :2], (Bv[1] @ P[-1])[:, :2]
+        out = np.stack([T[:, 1], -T[:, 0]], axis=1)
+        out /= np.linalg.norm(out, axis=1)[:, None]
+        step = 0.1 * self.inner.spacing
+        sub = state.physics.substrate
+        outside = sub.advancing_angle(*(Q + step * out).T)
+        inside = sub.receding_angle(*(Q - step * out).T)
+        su = (bases.at_control[0][1][-1] @ P.reshape(P.shape[0], -1)).reshape(-1, 3)  # d/du on u = 1
+        n = np.cross(su, Bv[1] @ P[-1])  # the outward normal there: theta = its angle to +z
+        theta = np.degrees(np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2]))
+        # Gibbs: the line rests while theta_inside <= theta <= theta_outside; an edge whose inside is
+        # the less wettable side holds no line (both conditions fail there)
+        leave_out = pinned & (theta > outside + _GIBBS_SLACK)
+        leave_in = pinned & (theta < inside - _GIBBS_SLACK)
+        if not np.any(leave_out | leave_in):
+            return False
+        self.rounds += 1
+        self.released[leave_out | leave_in] = 1
+        self._restart(P, self.kind)
+        return True
+
+    def _pin_on_edges(self) -> bool:
+        """Pin the moving contact control points that rest on a step edge (see the module);
+        False when none does."""
+        from ..substrate.clipping import collect_edges, edge_distance
+        from .lofting_bases import lofting_bases
+        state, P = self.inner.state, self.inner.P
+        patches = [p for p in state.physics.substrate.wettability.patches if p.sharp]
+        bases = lofting_bases(state.lofter)
+        _, sv = bases.control_sites
+        Bv = bases._basis(1, sv, 0)[0]
+        Q = (Bv @ P[-1])[:, :2]  # the curve where each contact control point acts most
+        lo, hi = Q.min(axis=0), Q.max(axis=0)
+        pad = 0.1 * float(max(hi - lo)) + 1e-12
+        edges = collect_edges(tuple(patches), (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad))
+        near = (edge_distance(edges, Q) < _ON_EDGE * self.inner.spacing) & (self.released != 0)
+        if not np.any(near):
+            return False
+        self.rounds += 1
+        self.released[near] = 0
+        self._pins[near] = P[-1, near]
+        self._restart(P, self.kind)
+        return True
+
+    def _update_active_set(self) -> None:
+        self.rounds += 1
+        state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
+        P = self.inner.P
+        out = NormalDofs(state).directions[-1]  # outward in-plane directions of the line's control points
+        # re-pin points that went past their pin the wrong way (beyond a resample's reshuffling)
+        moved = np.einsum("ij,ij->i", P[-1] - self._pins, out)
+        slack = 1e-3 * self.inner.spacing
+        wrong = ((self.released > 0) & (moved < -slack)) | ((self.released < 0) & (moved > slack))
+        if np.any(wrong):
+            Q = P.copy()
+            Q[-1, wrong] = self._pins[wrong]
+            self.released[wrong] = 0
+            self._restart(Q, "advancing" if np.any(self.released > 0) else
+                          "receding" if np.any(self.released < 0) else "young")
+            return
+        slopes = self._slopes(state, P, out)
+        pinned = self.released == 0
+        adv = pinned & (slopes["advancing"] < 0)
+        rec = pinned & (slopes["receding"] > 0) & ~adv
+        if self.kind == "receding" or (not np.any(adv) and np.any(rec)):
+            new, sign = rec, -1
+        else:
+            new, sign = adv, 1
+        if np.any(self.released * sign < 0):  # the other side's points are pinned again at their end
+            self._pins[self.released != 0] = P[-1, self.released != 0]
+            self.released[:] = 0
+        if not np.any(new) or self.rounds >= _ROUNDS:
+            converged = not np.any(new)
+            self._finish(converged, self.inner.message if converged else
+                         f"stopped: the contact line's active set still changed after {_ROUNDS} rounds")
+            return
+        self.released[new] = sign
+        self._restart(P, "advancing" if sign > 0 else "receding")
+
+    def _restart(self, P: np.ndarray, kind: str) -> None:
+        from .lofting_bases import lofting_bases
+        Bu, Bv = lofting_bases(self.inner.state.lofter).collocation
+        nu, nv = P.shape[:2]
+        points = np.matmul(Bv, (Bu @ P.reshape(nu, -1)).reshape(-1, nv, 3))
+        self._start_inner(self.state.with_points(points), kind)
+
+    def _slopes(self, state: Droplet, P: np.ndarray, out: np.ndarray) -> dict:
+        """One-sided slopes dE_kind/dw_j - lam dV/dw_j of moving each contact control point outward."""
+        model = EnergyModel(state)
+        m, n = state.shape
+        result = {}
+        lam = None
+        for kind in ("advancing", "receding"):
+            ev = model.evaluate(P, state.physics.with_(wetting_kind=kind))
+            gE, gV = ev.grad_energy, ev.grad_volume
+            if lam is None:  # the pressure from the interior rows (their Lagrangian gradient vanishes)
+                normals = NormalDofs(state).directions[1:-1]
+                e = np.einsum("ijk,ijk->ij", gE[1:-1], normals).ravel()
+                v = np.einsum("ijk,ijk->ij", gV[1:-1], normals).ravel()
+                lam = float(e @ v / (v @ v))
+            se = np.einsum("jk,jk->j", gE[-1], out)
+            sv = np.einsum("jk,jk->j", gV[-1], out)
+            scale = _RELEASE * np.abs(lam * sv).max()
+            slope = se - lam * sv
+            result[kind] = np.where(np.abs(slope) > scale, slope, 0.0)
+        return result
+
+    def _energy_volume(self):
+        return self.inner._energy_volume()
+
+    def _contact_angles(self):
+        return self.inner._contact_angles()
