@@ -63,7 +63,16 @@ def assert_row_is_the_run(row: dict, result: dict, options) -> None:
             assert str(cell).lower() == str(value).lower(), (key, cell, value)
         elif isinstance(value, (int, float)):
             assert float(cell) == value, (key, cell, value)  # exact: CSV keeps floats by repr
-        elif isinstance(value, list):
-            assert json.loads(cell) == value, key
+        elif isinstance(value, list):  # e.g. a protocol's states, each with its own wall_s
+            assert untimed(json.loads(cell)) == untimed(value), key
         else:
             assert str(cell) == str(value), key
+
+
+def untimed(value):
+    """``value`` without the timing keys of the dicts it holds, at any depth."""
+    if isinstance(value, dict):
+        return {k: untimed(v) for k, v in value.items() if k not in TIMING_KEYS}
+    if isinstance(value, list):
+        return [untimed(v) for v in value]
+    return value

@@ -76,6 +76,10 @@ def expand_cases(spec: SweepSpec) -> list[Case]:
     for index, picks in enumerate(itertools.product(*(range(len(v)) for v in vary.values()))):
         chosen = {**fixed, **{k: vary[k][i] for k, i in zip(vary, picks)}}
         argv = _argv(options, chosen)
+        message = options.parse_error(argv)  # each value passed alone; together they may still clash
+        if message is not None:
+            varied = ", ".join(f"{k} = {json.dumps(spec.vary[k][i])}" for k, i in zip(vary, picks))
+            raise SpecError(f"vary: the case {varied}: {message}")
         documents = tuple(Document(argv.index(f"{s.flag}={s.original}"), s.flag, s.original,
                                    _apply(s, paths, chosen)) for s in sources.values())
         spelled = {**spec.fixed, **{k: spec.vary[k][i] for k, i in zip(vary, picks)}}  # as the spec writes them
