@@ -82,8 +82,10 @@ def test_repeatable_and_multi_value_options_take_lists():
      r"^fixed.contact_line = \"glued\": argument --contact-line: invalid choice: 'glued'"),
     ({"command": "relax", "fixed": {"contact_line": "free", "grid": 12.5}, "vary": {"volume": [1]}},
      r"^fixed.grid = 12.5: argument --grid: invalid int value: '12.5'"),
-    ({"command": "relax", "fixed": {"grid": 12}, "vary": {"volume": [1]}},
-     r"^relax: the following arguments are required: --contact-line \(give it in fixed or vary\)"),
+    ({"command": "protocol", "fixed": {"contact_line": "free", "volume": 1}, "vary": {"young_angle": [60]}},
+     r"^protocol: one of the arguments --volumes --volume-range is required \(give it in fixed or vary\)"),
+    ({"command": "protocol", "fixed": {"contact_line": "free", "volumes": [1, 2]}, "vary": {"volume_range": ["1:2:3"]}},
+     r"^vary.volume_range\[0\] = \"1:2:3\": argument --volume-range: not allowed with argument --volumes"),
     ({"command": "relax", "fixed": {"contact_line": "free", "history": "h.csv"}, "vary": {"volume": [1]}},
      r"^fixed.history: --history writes one file per run"),
     ({"command": "relax", "fixed": {"contact_line": "free"}, "vary": {"volume": [1, {"a": 1}]}},
@@ -137,8 +139,8 @@ def test_run_command_is_the_command_line_run_here():
     bad = run_command(["relax", "--contact-line", "pinned", "--volume", "1", "--grid", "300"])
     assert bad.exit_code == 2 and bad.result is None
     assert bad.error == "--grid must be an integer from 6 to 256, got 300"
-    parse = run_command(["relax", "--volume", "1"])
-    assert parse.exit_code == 2 and parse.error == "the following arguments are required: --contact-line"
+    parse = run_command(["relax", "--volume", "1", "--grid", "x"])
+    assert parse.exit_code == 2 and parse.error == "argument --grid: invalid int value: 'x'"
 
 
 def test_document_paths():
