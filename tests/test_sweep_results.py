@@ -157,3 +157,13 @@ def test_plot_of_a_result_over_two_options(tmp_path):
         plot_results(spec, out, tmp_path / "p.png", "energie")
     with pytest.raises(ValueError, match=r"--plot must end in .png, .pdf, .svg"):
         plot_results(spec, out, tmp_path / "p.jpg")
+
+
+def test_plot_of_a_result_over_one_option(tmp_path):
+    pytest.importorskip("matplotlib")
+    spec = parse_spec({"command": "relax", "fixed": {"contact_line": "free", "grid": 8, "young_angle": 70},
+                       "vary": {"volume": [1.0, 2.0]}})
+    run_sweep(spec, tmp_path / "r.csv", workers=0)
+    plot_results(spec, tmp_path / "r.csv", tmp_path / "line.svg")
+    svg = (tmp_path / "line.svg").read_text()
+    assert "<svg" in svg and "base_radius.mean" in svg  # relax's default column, named on the axis

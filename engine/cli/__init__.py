@@ -84,8 +84,9 @@ def run_command(argv: list[str]) -> CommandResult:
         except SystemExit as exc:  # argparse's bad-input exit
             code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
         except Exception as exc:  # noqa: BLE001 - a bug in a command: reported, not raised
-            print(f"python -m {__name__.rpartition('.')[0]} {argv[0] if argv else ''}: error: {type(exc).__name__}: "
-                  f"{str(exc).splitlines()[0] if str(exc) else ''}", file=sys.stderr)
+            first = str(exc).splitlines()[0] if str(exc) else ""
+            print(f"python -m {__name__.rpartition('.')[0]} {argv[0] if argv else ''}: error: "
+                  f"{type(exc).__name__}: {first}", file=sys.stderr)
             code = 1
     return CommandResult(code, _last_json(out.getvalue()), None if code == 0 else _last_error(err.getvalue()))
 

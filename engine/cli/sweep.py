@@ -24,7 +24,8 @@ def add_parser(sub) -> None:
                    help="worker processes of the local Dask cluster (default: one per core); "
                         "0 runs the cases one by one in this process, without Dask")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
-                   help="address of a running Dask scheduler (e.g. tcp://10.0.0.5:8786) instead of a local cluster")
+                   help="address of a running Dask scheduler (e.g. tcp://10.0.0.5:8786) instead of a "
+                        "local cluster")
     p.add_argument("--resume", action="store_true", help="go on with RESULTS: skip the cases it already holds")
     p.add_argument("--plot", metavar="F.png", default=None,
                    help="plot a result over the first two varied options (matplotlib)")

@@ -61,7 +61,8 @@ def expand_cases(spec: SweepSpec) -> list[Case]:
         except ValueError as exc:
             raise SpecError(f"{where[key]}: {exc}") from None
     sources, paths = _sources(spec, options, where)
-    fixed = {k: sources[k].original if k in sources else _absolute(spec.base_dir, v) for k, v in spec.fixed.items()}
+    fixed = {k: sources[k].original if k in sources else _absolute(spec.base_dir, v)
+             for k, v in spec.fixed.items()}
     vary = {k: [_absolute(spec.base_dir, v) for v in values] for k, values in spec.vary.items()}
     first = {**fixed, **{k: values[0] for k, values in vary.items()}}
     _check_parse(options, spec, first, where)

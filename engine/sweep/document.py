@@ -24,7 +24,8 @@ def split_key(key: str) -> tuple[str, str] | None:
 
 
 def parse_path(path: str) -> list[str | int]:
-    """The steps of a path: ``"patches[0].radius"`` -> ``["patches", 0, "radius"]`` (ValueError if malformed)."""
+    """The steps of a path: ``"patches[0].radius"`` -> ``["patches", 0, "radius"]`` (ValueError if
+    malformed)."""
     steps, pos = [], 0
     while pos < len(path):
         match = _TOKEN.match(path, pos)

@@ -46,7 +46,8 @@ def plot_key(spec: SweepSpec, rows: list[dict], key: str | None) -> str:
     if chosen is None:
         raise ValueError("--plot: the results hold no numeric column to plot")
     if chosen not in columns:
-        raise ValueError(f"--plot-key: the results have no column {chosen!r} (numeric ones: {', '.join(numeric)})")
+        raise ValueError(f"--plot-key: the results have no column {chosen!r} "
+                         f"(numeric ones: {', '.join(numeric)})")
     return chosen
 
 
@@ -122,7 +123,8 @@ def _map(fig, ax, names: list[str], values: list[list], cells: dict, key: str) -
     crossed = []
     for jj, j in enumerate(yorder):
         for ii, i in enumerate(xorder):
-            value, not_converged = cells.get((canonical(values[0][i]), canonical(values[1][j])), (math.nan, False))
+            cell = (canonical(values[0][i]), canonical(values[1][j]))
+            value, not_converged = cells.get(cell, (math.nan, False))
             z[jj, ii] = value
             if not_converged:
                 crossed.append((xs[i], ys[j]))

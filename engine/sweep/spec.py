@@ -66,7 +66,8 @@ def parse_spec(data, base_dir: str | Path = ".") -> SweepSpec:
     """Check the shape of a spec's data (a dict as read from JSON/TOML); option names and values are
     checked against the command by ``engine.sweep.cases.expand_cases``."""
     if not isinstance(data, dict):
-        raise SpecError(f"the spec must be an object with the keys {', '.join(KEYS)}, got {type(data).__name__}")
+        raise SpecError(f"the spec must be an object with the keys {', '.join(KEYS)}, "
+                        f"got {type(data).__name__}")
     unknown = [k for k in data if k not in KEYS]
     if unknown:
         raise SpecError(f"{unknown[0]}: unknown key (a spec has {', '.join(KEYS)})")
