@@ -20,15 +20,21 @@ def write_spec(folder: Path, spec: dict, name: str = "spec.json") -> Path:
 
 
 def engine(*args, cwd=ROOT, timeout=300, **kwargs) -> subprocess.CompletedProcess:
-    """``python -m engine ARGS`` in a fresh interpreter."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    """``python -m engine ARGS`` in a fresh interpreter (one BLAS thread, as the sweep's workers)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), **ONE_BLAS_THREAD}
     return subprocess.run([sys.executable, "-m", "engine", *map(str, args)], capture_output=True, text=True,
                           cwd=cwd, env=env, timeout=timeout, **kwargs)
 
 
+# The sweep's workers run one BLAS thread; so do the serial runs they are compared with (a
+# least-squares fit on two BLAS threads rounds differently in the last digits).
+ONE_BLAS_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 def serial_results(argvs: list[list[str]]) -> list[dict]:
-    """Each command line run on its own as ``python -m engine ARGV --json`` (two at a time), its JSON."""
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    """Each command line run on its own as ``python -m engine ARGV --json`` (two at a time, one BLAS
+    thread each), its JSON."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), **ONE_BLAS_THREAD}
     out = []
     for start in range(0, len(argvs), 2):
         procs = [subprocess.Popen([sys.executable, "-m", "engine", *argv, "--json"], stdout=subprocess.PIPE,

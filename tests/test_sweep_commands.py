@@ -11,18 +11,23 @@ import numpy as np
 import pytest
 from reference_solutions import free_cap_minimiser
 from scipy.optimize import brentq
-from sweep_helpers import assert_row_is_the_run, serial_results
+from sweep_helpers import assert_row_is_the_run, engine, serial_results, write_spec
 
 from engine.cli import command_parsers
-from engine.sweep import expand_cases, parse_spec, read_rows, run_sweep
+from engine.sweep import expand_cases, parse_spec, read_rows
 from engine.sweep.options import CommandOptions
 
 COMMANDS = command_parsers()
 
 
 def sweep_rows(spec_dict, tmp_path, name="r.csv"):
+    """The sweep run by the command line in its own interpreter (one BLAS thread, like the serial
+    runs it is compared with), cases one by one (``--workers 0``): its spec, report and sorted rows."""
     spec = parse_spec(spec_dict, base_dir=tmp_path)
-    report = run_sweep(spec, tmp_path / name, workers=0)
+    proc = engine("sweep", write_spec(tmp_path, spec_dict), "--out", tmp_path / name, "--workers", "0", "--json",
+                  cwd=tmp_path)
+    assert proc.returncode in (0, 3), proc.stderr
+    report = json.loads(proc.stdout.strip().splitlines()[-1])
     rows = sorted(read_rows(tmp_path / name), key=lambda r: int(r["case"]))
     return spec, report, rows
 
@@ -35,7 +40,7 @@ def test_a_sweep_of_fit_over_scan_files(tmp_path):
         np.save(tmp_path / f"cap{angle:g}.npy", spherical_cap_scan(angle, n_drop=1500, seed=1))
     spec, report, rows = sweep_rows({"command": "fit", "fixed": {"grid": 12},
                                      "vary": {"file": [f"cap{a:g}.npy" for a in angles]}}, tmp_path)
-    assert (report.ran, report.ok) == (2, 2)
+    assert (report["ran"], report["ok"]) == (2, 2)
     cases = expand_cases(spec)
     assert cases[0].argv[:2] == ("fit", str(tmp_path / "cap60.npy"))  # positional first, made absolute
     serial = serial_results([list(c.argv) for c in cases])
@@ -57,7 +62,7 @@ def test_a_sweep_of_protocol_with_a_list_option(tmp_path):
         fixed["volume"] = volumes[0]
     spec, report, rows = sweep_rows({"command": "protocol", "fixed": fixed, "vary": {"young_angle": [60, 100]}},
                                     tmp_path)
-    assert report.ok == 2
+    assert report["ok"] == 2
     assert "--volumes=0.5,1.0,2.0" in expand_cases(spec)[0].argv
     serial = serial_results([list(c.argv) for c in expand_cases(spec)])
     for row, result, angle in zip(rows, serial, (60, 100)):
@@ -84,9 +89,9 @@ def test_a_substrate_parameter_varied_inside_its_file(tmp_path):
     spec, report, rows = sweep_rows({"command": "relax", "fixed": {"contact_line": "free", "volume": volume,
                                                                   "grid": 16, "substrate": "disk.json"},
                                      "vary": {"substrate.patches[0].radius": radii}}, tmp_path)
-    assert report.ok == 2, [r["status"] for r in rows]
+    assert report["ok"] == 2, [r["status"] for r in rows]
     assert (tmp_path / "disk.json").read_text() == original
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["disk.json", "r.csv"]  # the cases' copies are gone
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["disk.json", "r.csv", "spec.json"]  # copies gone
     # inside the patch (V < g(60) R^3): a free 60-degree cap; else pinned on the edge, V = R^3 g(theta)
     inside = volume < _g(60) * radii[0] ** 3
     assert inside and not volume < _g(60) * radii[1] ** 3 < _g(120) * radii[1] ** 3
