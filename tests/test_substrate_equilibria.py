@@ -186,3 +186,24 @@ def test_square_patch_at_small_volume_against_linear_theory(V):
     mid_edge = contact_angles(surface, "square", (np.array([0.5 * (u0 + u1)]), np.array([v0])))[0]
     assert mid_edge / V == pytest.approx(9.593, rel=2e-3)
     assert d.contact_angle_deg["min"] < 0.1 * d.contact_angle_deg["max"]  # near the corners
+
+
+def test_hysteresis_on_a_disk_patch():
+    """A 60-degree disk (theta_A 70, theta_R 50) in a 120-degree background (130, 110): from the
+    free 60-degree cap at V = 0.5, inflating advances at 70 inside the patch, then rests on the edge
+    (any angle in [theta_R inside, theta_A outside] = [50, 130]: here up to 125.9 deg at V = 7);
+    deflating keeps the edge until the angle falls below 50, then recedes at 50 inside."""
+    s = substrate_from_dict({"young_angle": 120, "advancing_angle": 130, "receding_angle": 110, "patches": [
+        {"shape": "disk", "center": [0, 0], "radius": 1, "young_angle": 60, "advancing_angle": 70,
+         "receding_angle": 50}]})
+    start = spherical_cap(16, volume=0.5, contact_angle=60.0, contact_line="free").with_physics(substrate=s)
+    volumes = [0.5, 1.0, 3.0, 7.0, 3.0, 0.5]
+    proto = run_protocol(start, volumes)
+    assert proto.converged, proto.message
+    refs = [cap_of_volume_angle(0.5, 60.0)[0], cap_of_volume_angle(1.0, 70.0)[0], 1.0, 1.0, 1.0,
+            cap_of_volume_angle(0.5, 50.0)[0]]
+    for st, V, a in zip(proto.states, volumes, refs):
+        theta = cap_angle_deg(a, cap_height(a, V))
+        assert st["base_radius"]["mean"] == pytest.approx(a, rel=RADIUS), V
+        assert st["contact_angle_deg"]["mean"] == pytest.approx(theta, abs=ANGLE), V
+    assert [round(st["contact_angle_deg"]["mean"]) for st in proto.states[1:4]] == [70, 103, 126]

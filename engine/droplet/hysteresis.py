@@ -7,9 +7,9 @@ kink the relaxation iterates an active set on the last control row of the polar 
 contact curve's control polygon):
 
 1. every contact control point starts pinned where the previous state left it; the rest relax;
-2. at that equilibrium (pressure lam), a pinned point j is released to advance when moving it
-   outward lowers the Lagrangian with the advancing angle's wetting term,
-   dE_A/dw_j - lam dV/dw_j < 0, and to recede when moving it inward does with the receding angle's;
+2. at that equilibrium a pinned point is released to advance when its angle exceeds the
+   advancing angle of the region just outside it, to recede when it falls below the receding
+   angle of the region just inside (on a step edge the two regions differ: Gibbs);
 3. released points move freely (``wetting_kind`` advancing or receding: that side's angle on
    every region; the exact wetting integral keeps step edges sharp, so a line reaching an edge
    stops on it by itself - Gibbs); one that ends on the wrong side of its pin (advancing points
@@ -36,12 +36,11 @@ from .model import Droplet
 from .solvers.base import Stepper
 from .solvers.equilibrium import EquilibriumSolver
 
-_RELEASE = 1e-4   # release when the one-sided slope exceeds this fraction of the pressure term
 _ROUNDS = 8        # active-set rounds per relaxation
 _ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
 _EDGE_CHECK = 25   # a slow inner solve is checked for points resting on edges this often (steps)
 _SETTLED = 1e-6    # relative energy gain over half a check interval below which the line has settled
-_GIBBS_SLACK = 0.2  # degrees beyond a side's angle before an edge-pinned point leaves the edge
+_GIBBS_SLACK = 0.05  # degrees beyond a side's angle before a pinned point leaves
 
 
 class HysteresisRelaxation(Stepper):
@@ -108,37 +107,43 @@ class HysteresisRelaxation(Stepper):
         return old - new <= _SETTLED * abs(new)
 
     def _release_from_edges(self) -> bool:
-        """Release edge-pinned points whose angle left the Gibbs interval [theta_in, theta_out] of
-        their two sides (the receding angle a tenth of a spacing inside, the advancing angle as far
-        outside); False when none did."""
-        pinned = self.released == 0
-        if not np.any(pinned) or self.rounds >= _ROUNDS:
+        """Release edge-pinned points whose angle left the Gibbs interval (``_leaving``); False
+        when none did."""
+        if not np.any(self.released == 0) or self.rounds >= _ROUNDS:
             return False
+        out, inward = self._leaving(self.inner.state, self.inner.P)
+        if not np.any(out | inward):
+            return False
+        self.rounds += 1
+        self.released[out | inward] = 1
+        self._restart(self.inner.P, self.kind)
+        return True
+
+    def _leaving(self, state: Droplet, P: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Which pinned contact control points must advance and which recede: a point rests while
+        theta_R(inside) <= theta <= theta_A(outside) (Gibbs on an edge, hysteresis within a region;
+        the sides are read a tenth of a spacing either way along the outward normal at the
+        point's Greville site). An edge whose inside is the less wettable side holds no line: there
+        both fail, and the larger excess decides."""
         from .lofting_bases import lofting_bases
-        state, P = self.inner.state, self.inner.P
         bases = lofting_bases(state.lofter)
         _, sv = bases.control_sites
         Bv = bases._basis(1, sv, 1)
         Q, T = (Bv[0] @ P[-1])[:, :2], (Bv[1] @ P[-1])[:, :2]
-        out = np.stack([T[:, 1], -T[:, 0]], axis=1)
-        out /= np.linalg.norm(out, axis=1)[:, None]
+        normal = np.stack([T[:, 1], -T[:, 0]], axis=1)
+        normal /= np.linalg.norm(normal, axis=1)[:, None]
         step = 0.1 * self.inner.spacing
         sub = state.physics.substrate
-        outside = sub.advancing_angle(*(Q + step * out).T)
-        inside = sub.receding_angle(*(Q - step * out).T)
+        outside = sub.advancing_angle(*(Q + step * normal).T)
+        inside = sub.receding_angle(*(Q - step * normal).T)
         su = (bases.at_control[0][1][-1] @ P.reshape(P.shape[0], -1)).reshape(-1, 3)  # d/du on u = 1
         n = np.cross(su, Bv[1] @ P[-1])  # the outward normal there: theta = its angle to +z
         theta = np.degrees(np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2]))
-        # Gibbs: the line rests while theta_inside <= theta <= theta_outside; an edge whose inside is
-        # the less wettable side holds no line (both conditions fail there)
-        leave_out = pinned & (theta > outside + _GIBBS_SLACK)
-        leave_in = pinned & (theta < inside - _GIBBS_SLACK)
-        if not np.any(leave_out | leave_in):
-            return False
-        self.rounds += 1
-        self.released[leave_out | leave_in] = 1
-        self._restart(P, self.kind)
-        return True
+        pinned = self.released == 0
+        over, under = theta - outside - _GIBBS_SLACK, inside - theta - _GIBBS_SLACK
+        advance = pinned & (over > 0) & (over >= under)
+        recede = pinned & (under > 0) & ~advance
+        return advance, recede
 
     def _pin_on_edges(self) -> bool:
         """Pin the moving contact control points that rest on a step edge (see the module);
@@ -179,10 +184,7 @@ class HysteresisRelaxation(Stepper):
             self._restart(Q, "advancing" if np.any(self.released > 0) else
                           "receding" if np.any(self.released < 0) else "young")
             return
-        slopes = self._slopes(state, P, out)
-        pinned = self.released == 0
-        adv = pinned & (slopes["advancing"] < 0)
-        rec = pinned & (slopes["receding"] > 0) & ~adv
+        adv, rec = self._leaving(state, P)
         if self.kind == "receding" or (not np.any(adv) and np.any(rec)):
             new, sign = rec, -1
         else:
@@ -204,27 +206,6 @@ class HysteresisRelaxation(Stepper):
         nu, nv = P.shape[:2]
         points = np.matmul(Bv, (Bu @ P.reshape(nu, -1)).reshape(-1, nv, 3))
         self._start_inner(self.state.with_points(points), kind)
-
-    def _slopes(self, state: Droplet, P: np.ndarray, out: np.ndarray) -> dict:
-        """One-sided slopes dE_kind/dw_j - lam dV/dw_j of moving each contact control point outward."""
-        model = EnergyModel(state)
-        m, n = state.shape
-        result = {}
-        lam = None
-        for kind in ("advancing", "receding"):
-            ev = model.evaluate(P, state.physics.with_(wetting_kind=kind))
-            gE, gV = ev.grad_energy, ev.grad_volume
-            if lam is None:  # the pressure from the interior rows (their Lagrangian gradient vanishes)
-                normals = NormalDofs(state).directions[1:-1]
-                e = np.einsum("ijk,ijk->ij", gE[1:-1], normals).ravel()
-                v = np.einsum("ijk,ijk->ij", gV[1:-1], normals).ravel()
-                lam = float(e @ v / (v @ v))
-            se = np.einsum("jk,jk->j", gE[-1], out)
-            sv = np.einsum("jk,jk->j", gV[-1], out)
-            scale = _RELEASE * np.abs(lam * sv).max()
-            slope = se - lam * sv
-            result[kind] = np.where(np.abs(slope) > scale, slope, 0.0)
-        return result
 
     def _energy_volume(self):
         return self.inner._energy_volume()

@@ -88,7 +88,13 @@ class Protocol:
 
     def _begin(self, droplet: Droplet) -> None:
         self._t0 = time.perf_counter()
-        self.solver = make_relaxation(droplet.with_physics(volume=float(self.volumes[self.index])), **self.options)
+        target = float(self.volumes[self.index])
+        if self.index > 0:  # the previous state with its heights scaled to the new volume (V is
+            # linear in z at fixed x, y): the line stays, and a large load step starts close to its end
+            points = np.array(droplet.points)
+            points[..., 2] *= target / droplet.physics.volume
+            droplet = droplet.with_points(points)
+        self.solver = make_relaxation(droplet.with_physics(volume=target), **self.options)
 
     @property
     def progress(self) -> float:
