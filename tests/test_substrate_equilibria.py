@@ -164,3 +164,46 @@ def test_ring_followed_up_and_down_in_volume():
     up, down = proto.states[3]["energy"], proto.states[5]["energy"]
     assert down < up
     assert [j["volume"] for j in proto.jumps] == [20.0, 3.0]
+
+
+@pytest.mark.parametrize("V", [0.005, 0.01])
+def test_square_patch_at_small_volume_against_linear_theory(V):
+    """A drop on a strongly wettable unit square patch at small volume rests on the square's
+    edges (Gibbs) and is a small perturbation of the flat square: z solves Laplace's equation
+    nabla^2 z = -p with z = 0 on the edges, so V = p J with J = 0.035144 the torsion integral of
+    the unit square, and A_lv - 1 = V^2 / (2 J) = 14.227 V^2; the angle at mid-edge is
+    |dz/dn| = 9.593 V (radians) and zero at the corners. Here on the square grid, whose boundary
+    is the patch outline (corners included: the polar grid's smooth line cannot have them)."""
+    from engine.droplet import make_solver, quartic_dome
+    from engine.droplet.diagnostics import contact_angles
+    solver = make_solver(quartic_dome(16, half_width=0.5, volume=V)).run()
+    assert solver.converged, solver.message
+    d = solver.diagnostics
+    assert abs(d.volume_rel_error) < VOLUME
+    assert (d.area_lv - 1.0) / V ** 2 == pytest.approx(14.227, rel=2e-3)
+    surface = solver.state.surface
+    (u0, u1), (v0, _) = surface.domain_u, surface.domain_v
+    mid_edge = contact_angles(surface, "square", (np.array([0.5 * (u0 + u1)]), np.array([v0])))[0]
+    assert mid_edge / V == pytest.approx(9.593, rel=2e-3)
+    assert d.contact_angle_deg["min"] < 0.1 * d.contact_angle_deg["max"]  # near the corners
+
+
+def test_hysteresis_on_a_disk_patch():
+    """A 60-degree disk (theta_A 70, theta_R 50) in a 120-degree background (130, 110): from the
+    free 60-degree cap at V = 0.5, inflating advances at 70 inside the patch, then rests on the edge
+    (any angle in [theta_R inside, theta_A outside] = [50, 130]: here up to 125.9 deg at V = 7);
+    deflating keeps the edge until the angle falls below 50, then recedes at 50 inside."""
+    s = substrate_from_dict({"young_angle": 120, "advancing_angle": 130, "receding_angle": 110, "patches": [
+        {"shape": "disk", "center": [0, 0], "radius": 1, "young_angle": 60, "advancing_angle": 70,
+         "receding_angle": 50}]})
+    start = spherical_cap(16, volume=0.5, contact_angle=60.0, contact_line="free").with_physics(substrate=s)
+    volumes = [0.5, 1.0, 3.0, 7.0, 3.0, 0.5]
+    proto = run_protocol(start, volumes)
+    assert proto.converged, proto.message
+    refs = [cap_of_volume_angle(0.5, 60.0)[0], cap_of_volume_angle(1.0, 70.0)[0], 1.0, 1.0, 1.0,
+            cap_of_volume_angle(0.5, 50.0)[0]]
+    for st, V, a in zip(proto.states, volumes, refs):
+        theta = cap_angle_deg(a, cap_height(a, V))
+        assert st["base_radius"]["mean"] == pytest.approx(a, rel=RADIUS), V
+        assert st["contact_angle_deg"]["mean"] == pytest.approx(theta, abs=ANGLE), V
+    assert [round(st["contact_angle_deg"]["mean"]) for st in proto.states[1:4]] == [70, 103, 126]
