@@ -19,16 +19,23 @@ from engine.substrate import substrate_from_dict, uniform_substrate  # noqa: E40
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
+def _check(proto) -> None:
+    if not proto.converged:  # a picture of a protocol cut short would mislead
+        raise SystemExit(f"make_substrate_figures: {proto.message}")
+
+
 def main() -> None:
     start = spherical_cap(16, base_radius=1.0, contact_angle=75.0, contact_line="free")
     V0 = start.physics.volume
     volumes = V0 * np.concatenate([np.linspace(1, 4, 7), np.linspace(3.5, 0.4, 8)])
     proto = run_protocol(start.with_physics(substrate=uniform_substrate(75, 100, 50)), volumes)
+    _check(proto)
     plot(os.path.join(HERE, "substrate_hysteresis.png"), proto)
     disk = substrate_from_dict({"young_angle": 120, "patches": [
         {"shape": "disk", "center": [0, 0], "radius": 1, "young_angle": 60}]})
     start = spherical_cap(16, volume=0.4, contact_angle=60.0, contact_line="free")
     proto = run_protocol(start.with_physics(substrate=disk), np.linspace(0.4, 8.0, 12))
+    _check(proto)
     plot(os.path.join(HERE, "substrate_disk.png"), proto)
 
 

@@ -62,6 +62,8 @@ class HysteresisRelaxation(Stepper):
         self.released = np.ones(n, dtype=int) if self.edges_only else np.zeros(n, dtype=int)
         self.rounds = 0
         self._pins = droplet.control_points[-1].copy()  # where each point was pinned
+        self._left_edge = np.zeros(n, dtype=bool)  # released from an edge in this relaxation
+        self._held = np.zeros(n, dtype=bool)  # came back to the edge after leaving it: stays (no chattering)
         self._start_inner(droplet, "young")
         self.start = self.inner.start
 
@@ -116,6 +118,7 @@ class HysteresisRelaxation(Stepper):
             return False
         self.rounds += 1
         self.released[out | inward] = 1
+        self._left_edge |= out | inward
         self._restart(self.inner.P, self.kind)
         return True
 
@@ -139,7 +142,7 @@ class HysteresisRelaxation(Stepper):
         su = (bases.at_control[0][1][-1] @ P.reshape(P.shape[0], -1)).reshape(-1, 3)  # d/du on u = 1
         n = np.cross(su, Bv[1] @ P[-1])  # the outward normal there: theta = its angle to +z
         theta = np.degrees(np.arctan2(np.hypot(n[:, 0], n[:, 1]), n[:, 2]))
-        pinned = self.released == 0
+        pinned = (self.released == 0) & ~self._held
         over, under = theta - outside - _GIBBS_SLACK, inside - theta - _GIBBS_SLACK
         advance = pinned & (over > 0) & (over >= under)
         recede = pinned & (under > 0) & ~advance
@@ -164,6 +167,7 @@ class HysteresisRelaxation(Stepper):
             return False
         self.rounds += 1
         self.released[near] = 0
+        self._held |= near & self._left_edge
         self._pins[near] = P[-1, near]
         self._restart(P, self.kind)
         return True
