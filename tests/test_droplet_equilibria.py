@@ -1,4 +1,4 @@
-"""The default solver against closed forms and the Young-Laplace ODE (issue 3, section 4).
+"""The default solver against closed forms and the Young-Laplace ODE.
 
 Every case starts from a perturbed shape (random smooth bumps along the normals) and runs with
 default settings. Tolerances: heights and radii 1e-4 relative (5e-4 with gravity), angles

@@ -1,4 +1,4 @@
-"""Hard cases converge or stop with a clear message; nothing turns into NaN (issue 3, section 4)."""
+"""Hard cases converge or stop with a clear message; nothing turns into NaN."""
 import math
 
 import numpy as np

@@ -100,7 +100,7 @@ def test_cap_by_contact_angle_is_a_sphere_piece(bpy, angle):
 
 def test_cap_by_volume_and_base_radius(bpy):
     obj = create(bpy, size_by="VOLUME", volume=1.0, base_radius=1.0)
-    # closed form: theta = 59.6844 deg, h = 0.573684 (issue 3)
+    # closed form: theta = 59.6844 deg, h = 0.573684
     assert math.degrees(obj.droplet.contact_angle) == pytest.approx(59.6844, abs=0.01)
     assert vertices(obj)[:, 2].max() == pytest.approx(0.573684, rel=1e-5)
 

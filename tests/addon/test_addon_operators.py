@@ -108,7 +108,7 @@ def test_relax_free_line_settles_at_the_young_angle(bpy):
     s = obj.droplet
     assert (s.contact_line, s.young_angle) == ("FREE", pytest.approx(math.radians(60.0)))  # written back
     theta = math.degrees(float(np.float32(math.radians(60.0))))
-    a, h = cap_of_volume(1.0, theta)   # issue 3: a = 0.997458, h = 0.575882
+    a, h = cap_of_volume(1.0, theta)   # the free cap: a = 0.997458, h = 0.575882
     assert math.degrees(s.contact_angle) == pytest.approx(theta, abs=0.05)
     v = vertices(obj)
     assert v[:, 2].max() == pytest.approx(h, rel=1e-4)
