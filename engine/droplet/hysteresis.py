@@ -38,6 +38,7 @@ from .solvers.equilibrium import EquilibriumSolver
 
 _ROUNDS = 8        # active-set rounds per relaxation
 _ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
+_ON_EDGE_STALLED = 0.5  # the same after a stalled line search
 _EDGE_CHECK = 25   # a slow inner solve is checked for points resting on edges this often (steps)
 _SETTLED = 1e-6    # relative energy gain over half a check interval below which the line has settled
 _GIBBS_SLACK = 0.05  # degrees beyond a side's angle before a pinned point leaves
@@ -162,7 +163,12 @@ class HysteresisRelaxation(Stepper):
         lo, hi = Q.min(axis=0), Q.max(axis=0)
         pad = 0.1 * float(max(hi - lo)) + 1e-12
         edges = collect_edges(tuple(patches), (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad))
-        near = (edge_distance(edges, Q) < _ON_EDGE * self.inner.spacing) & (self.released != 0)
+        dist = edge_distance(edges, Q)
+        near = (dist < _ON_EDGE * self.inner.spacing) & (self.released != 0)
+        if not np.any(near) and self.inner.stalled:
+            # a stalled line search with no point on an edge: the stall is at an edge the curve
+            # point has not quite reached (the control point acts on a neighbourhood); widen once
+            near = (dist < _ON_EDGE_STALLED * self.inner.spacing) & (self.released != 0)
         if not np.any(near):
             return False
         self.rounds += 1
