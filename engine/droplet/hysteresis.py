@@ -64,6 +64,7 @@ class HysteresisRelaxation(Stepper):
         self.rounds = 0
         self._pins = droplet.control_points[-1].copy()  # where each point was pinned
         self._left_edge = np.zeros(n, dtype=bool)  # released from an edge in this relaxation
+        self._on_edge = np.zeros(n, dtype=bool)  # on an edge at the last dwelling check
         self._held = np.zeros(n, dtype=bool)  # came back to the edge after leaving it: stays (no chattering)
         self._start_inner(droplet, "young")
         self.start = self.inner.start
@@ -85,10 +86,12 @@ class HysteresisRelaxation(Stepper):
         record = self.inner.step()
         self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
         residual = record.residual if record is not None else 0.0
-        slow = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0 and self._settled()
-        if (self.inner.done and self.inner.stalled) or slow:
+        check = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0
+        if (self.inner.done and self.inner.stalled) or (check and self._settled()):
             if self.rounds < _ROUNDS and self._pin_on_edges():
                 return residual
+        elif check and self.rounds < _ROUNDS and self._pin_on_edges(dwelling=True):
+            return residual
         if self.inner.done:
             if not self.inner.converged:
                 self._finish(False, self.inner.message)
@@ -149,9 +152,11 @@ class HysteresisRelaxation(Stepper):
         recede = pinned & (under > 0) & ~advance
         return advance, recede
 
-    def _pin_on_edges(self) -> bool:
+    def _pin_on_edges(self, dwelling: bool = False) -> bool:
         """Pin the moving contact control points that rest on a step edge (see the module);
-        False when none does."""
+        False when none does. ``dwelling``: only those found on an edge at the previous check as
+        well (a line still travelling elsewhere, e.g. a drop lengthening along a stripe, while
+        these points have stayed on their edge for _EDGE_CHECK steps)."""
         from ..substrate.clipping import collect_edges, edge_distance
         from .lofting_bases import lofting_bases
         state, P = self.inner.state, self.inner.P
@@ -169,6 +174,8 @@ class HysteresisRelaxation(Stepper):
             # a stalled line search with no point on an edge: the stall is at an edge the curve
             # point has not quite reached (the control point acts on a neighbourhood); widen once
             near = (dist < _ON_EDGE_STALLED * self.inner.spacing) & (self.released != 0)
+        if dwelling:
+            near, self._on_edge = near & self._on_edge, near
         if not np.any(near):
             return False
         self.rounds += 1
