@@ -5,8 +5,9 @@ area: a flat meniscus), so f = (b / p)^2 = 1/4 and cos theta_CB = f (cos theta_Y
 (Cassie-Baxter). Homogenised, the energy of a drop of volume V is that of the theta_CB cap:
 E_CB = A_lv - cos(theta_CB) pi a^2, written here from the cap formulas. At a finite pitch the
 drop can place its base where the local post fraction is above f, so the lowest energy reached
-lies below E_CB, by an amount that shrinks with the pitch (measured: 0.0199 at p = 0.25, 0.0050
-at p = 0.125, i.e. ~0.32 p^2, on 16 x 16). Every state rests on post edges: its line's angles lie
+lies below E_CB, by an amount that shrinks with the pitch (measured on 16 x 16 from these three
+starts: 0.0199 at p = 0.25, 0.0045 at p = 0.125; ~0.32 p^2 over five pitches with more starts in
+docs/substrates.md). Every state rests on post edges: its line's angles lie
 in the Gibbs interval [theta_Y, 180].
 """
 import numpy as np

@@ -21,7 +21,11 @@ Step edges (Gibbs): the exact wetting integral has a kink where the line crosses
 a quasi-Newton line search stalls there once the line rests on it. When the inner solver stalls,
 the contact control points whose curve point lies within ``_ON_EDGE`` grid spacings of an edge
 are pinned where they are, and the rest relaxes on (a line on an edge takes any angle between its
-sides'). The same runs on a patterned substrate without hysteresis (``edges_only``).
+sides'); if none is that close, those within ``_ON_EDGE_STALLED`` spacings (the control points act
+on a neighbourhood of the curve: on a single post the spline cuts the post's corners). While the
+line still travels, points found on an edge at two checks in a row are pinned as well (a drop
+lengthening along a stripe, its flanks on the edges: the line search would creep at the kink).
+The same runs on a patterned substrate without hysteresis (``edges_only``).
 
 Without hysteresis on a uniform substrate none of this runs: the plain free line is relaxed
 (``protocol.make_relaxation``), and the numbers equal those of a free line.
