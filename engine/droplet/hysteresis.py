@@ -21,7 +21,11 @@ Step edges (Gibbs): the exact wetting integral has a kink where the line crosses
 a quasi-Newton line search stalls there once the line rests on it. When the inner solver stalls,
 the contact control points whose curve point lies within ``_ON_EDGE`` grid spacings of an edge
 are pinned where they are, and the rest relaxes on (a line on an edge takes any angle between its
-sides'). The same runs on a patterned substrate without hysteresis (``edges_only``).
+sides'); if none is that close, those within ``_ON_EDGE_STALLED`` spacings (the control points act
+on a neighbourhood of the curve: on a single post the spline cuts the post's corners). While the
+line still travels, points found on an edge at two checks in a row are pinned as well (a drop
+lengthening along a stripe, its flanks on the edges: the line search would creep at the kink).
+The same runs on a patterned substrate without hysteresis (``edges_only``).
 
 Without hysteresis on a uniform substrate none of this runs: the plain free line is relaxed
 (``protocol.make_relaxation``), and the numbers equal those of a free line.
@@ -38,6 +42,7 @@ from .solvers.equilibrium import EquilibriumSolver
 
 _ROUNDS = 8        # active-set rounds per relaxation
 _ON_EDGE = 0.05    # a stalled line's point this many grid spacings from an edge rests on it
+_ON_EDGE_STALLED = 0.5  # the same after a stalled line search
 _EDGE_CHECK = 25   # a slow inner solve is checked for points resting on edges this often (steps)
 _SETTLED = 1e-6    # relative energy gain over half a check interval below which the line has settled
 _GIBBS_SLACK = 0.05  # degrees beyond a side's angle before a pinned point leaves
@@ -63,6 +68,7 @@ class HysteresisRelaxation(Stepper):
         self.rounds = 0
         self._pins = droplet.control_points[-1].copy()  # where each point was pinned
         self._left_edge = np.zeros(n, dtype=bool)  # released from an edge in this relaxation
+        self._on_edge = np.zeros(n, dtype=bool)  # on an edge at the last dwelling check
         self._held = np.zeros(n, dtype=bool)  # came back to the edge after leaving it: stays (no chattering)
         self._start_inner(droplet, "young")
         self.start = self.inner.start
@@ -84,10 +90,12 @@ class HysteresisRelaxation(Stepper):
         record = self.inner.step()
         self.state = self.inner.state.with_physics(contact_line="free", wetting_kind="young")
         residual = record.residual if record is not None else 0.0
-        slow = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0 and self._settled()
-        if (self.inner.done and self.inner.stalled) or slow:
+        check = not self.inner.done and self.inner.steps % _EDGE_CHECK == 0
+        if (self.inner.done and self.inner.stalled) or (check and self._settled()):
             if self.rounds < _ROUNDS and self._pin_on_edges():
                 return residual
+        elif check and self.rounds < _ROUNDS and self._pin_on_edges(dwelling=True):
+            return residual
         if self.inner.done:
             if not self.inner.converged:
                 self._finish(False, self.inner.message)
@@ -148,9 +156,11 @@ class HysteresisRelaxation(Stepper):
         recede = pinned & (under > 0) & ~advance
         return advance, recede
 
-    def _pin_on_edges(self) -> bool:
+    def _pin_on_edges(self, dwelling: bool = False) -> bool:
         """Pin the moving contact control points that rest on a step edge (see the module);
-        False when none does."""
+        False when none does. ``dwelling``: only those found on an edge at the previous check as
+        well (a line still travelling elsewhere, e.g. a drop lengthening along a stripe, while
+        these points have stayed on their edge for _EDGE_CHECK steps)."""
         from ..substrate.clipping import collect_edges, edge_distance
         from .lofting_bases import lofting_bases
         state, P = self.inner.state, self.inner.P
@@ -162,7 +172,14 @@ class HysteresisRelaxation(Stepper):
         lo, hi = Q.min(axis=0), Q.max(axis=0)
         pad = 0.1 * float(max(hi - lo)) + 1e-12
         edges = collect_edges(tuple(patches), (lo[0] - pad, hi[0] + pad, lo[1] - pad, hi[1] + pad))
-        near = (edge_distance(edges, Q) < _ON_EDGE * self.inner.spacing) & (self.released != 0)
+        dist = edge_distance(edges, Q)
+        near = (dist < _ON_EDGE * self.inner.spacing) & (self.released != 0)
+        if not np.any(near) and self.inner.stalled:
+            # a stalled line search with no point on an edge: the stall is at an edge the curve
+            # point has not quite reached (the control point acts on a neighbourhood); widen once
+            near = (dist < _ON_EDGE_STALLED * self.inner.spacing) & (self.released != 0)
+        if dwelling:
+            near, self._on_edge = near & self._on_edge, near
         if not np.any(near):
             return False
         self.rounds += 1
