@@ -15,7 +15,7 @@ from engine.fit.synthetic import annulus, perturb
 
 def ellipsoid_cap_scan(A, B, C, z0, n_drop=4000, sigma=0.002, seed=0):
     """Points of the cap (z >= 0) and of the substrate around its base; returns (points, exact)
-    with exact = {theta_min, theta_max (degrees), volume, base_area, apex_height}."""
+    with exact = {theta_min, theta_max, theta_mean (arc-length mean; degrees), volume, base_area, apex_height}."""
     rng = np.random.default_rng(seed)
     pts = []
     while sum(len(p) for p in pts) < n_drop:  # uniform by area: sphere directions, rejection on dA
@@ -34,7 +34,8 @@ def ellipsoid_cap_scan(A, B, C, z0, n_drop=4000, sigma=0.002, seed=0):
     theta = np.degrees(np.arctan2(np.hypot(g[:, 0], g[:, 1]), g[:, 2]))
     # volume of the ellipsoid above z = 0: A B C pi (2/3 - w + w^3/3) with w = z0 / C
     w = z0 / C
-    exact = dict(theta_min=theta.min(), theta_max=theta.max(), volume=np.pi * A * B * C * (2 / 3 - w + w ** 3 / 3),
+    ds = np.hypot(np.gradient(x), np.gradient(y))  # arc length along the contact ellipse
+    exact = dict(theta_min=theta.min(), theta_max=theta.max(), theta_mean=float(np.sum(theta * ds) / np.sum(ds)), volume=np.pi * A * B * C * (2 / 3 - w + w ** 3 / 3),
                  base_area=np.pi * A * B * k * k, apex_height=C - z0)
     density = n_drop / (np.pi * A * B * 1.5)
     sub = annulus(rng, 1.0 * max(A, B), 1.6 * max(A, B), density)

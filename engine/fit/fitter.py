@@ -20,7 +20,7 @@ from ..loft import Lofter
 from .errors import FitCancelled, ScanError
 from .footpoint import project
 from .noise import local_noise
-from .parameterisation import ContactLine, initial_parameters, reference_grid
+from .parameterisation import ContactLine, RadialShape, initial_parameters, reference_grid
 from .penalised import S_RANGE, PenalisedSystem, constraint_maps, design_matrix, second_differences
 from .plane import frame_from_plane, orient, parse_substrate, ransac_plane
 from .reading import check_points
@@ -37,6 +37,7 @@ BAND = 4.0  # a drop point lies within BAND sigmas of the surface
 TARGET = 1.0  # the discrepancy principle: residual rms = TARGET x noise sigma
 FOOT = 2.0  # points whose foot point is lower than FOOT sigmas are left out (the ambiguous corner)
 SENSITIVITY = (0.3, 3.0)
+RADIAL_GAIN = 1.1  # the radial reference replaces the sphere when it fits the drop this much better
 CLUSTERING = 0.0  # rows evenly spaced: clustered rows make the last spans short and their control rows noisy
 
 
@@ -175,7 +176,13 @@ class Fitter:
         p = self.options["degree"]
         s_rows, phi = polar_angles(m, n, CLUSTERING)
         lofter = Lofter(s_rows, phi / (2 * np.pi), p, p, periodic_v=True)
-        ref = lofter.control_points(reference_grid(sphere, line, s_rows, phi / (2 * np.pi)))
+        # the smoothing's reference shape: the sphere, unless the drop is clearly not one (its points
+        # scatter about the sphere more than RADIAL_GAIN times about the smooth radial shape)
+        radial = RadialShape.fit(X[seed], sphere, line)
+        if spread > RADIAL_GAIN * radial.spread:
+            ref = lofter.control_points(radial.grid(s_rows, phi / (2 * np.pi)))
+        else:
+            ref = lofter.control_points(reference_grid(sphere, line, s_rows, phi / (2 * np.pi)))
         maps, Dmat = constraint_maps(m, n), second_differences(m, n)
         every = np.flatnonzero(candidates)
         lo_v, hi_v = lofter.knots_v[p], lofter.knots_v[n + p]

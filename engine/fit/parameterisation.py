@@ -83,3 +83,58 @@ def reference_grid(sphere: Sphere, line: ContactLine, s: np.ndarray, v: np.ndarr
     pts[..., 2] = c[2] + R * np.cos(alpha)
     pts[0] = c + (0.0, 0.0, R)
     return pts
+
+
+RADIAL_ORDERS = (6, 6)  # (highest power of u, highest azimuthal order) of the radial reference
+
+
+def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.ndarray:
+    """Columns u^(l + 2j) cos(l phi), u^(l + 2j) sin(l phi) (l + 2j <= K, l <= L): functions of the
+    direction that are smooth at the apex (azimuthal order l vanishes like u^l there)."""
+    K, L = orders
+    cols = []
+    for l in range(L + 1):
+        for k in range(l, K + 1, 2):
+            uk = u ** k
+            cols.append(uk * np.cos(l * phi))
+            if l:
+                cols.append(uk * np.sin(l * phi))
+    return np.column_stack(cols)
+
+
+class RadialShape:
+    """r(u, phi): the distance of the drop from the sphere's centre as a low-order smooth function
+    of the direction (about two dozen coefficients), fitted to the drop's points by least squares.
+    It holds ellipsoidal and gravity-flattened drops, which the sphere does not, and so makes a
+    reference shape for the smoothing that does not pull such drops towards the sphere."""
+
+    def __init__(self, sphere: Sphere, line: ContactLine, coef: np.ndarray, spread: float):
+        self.sphere, self.line, self.coef = sphere, line, coef
+        self.spread = spread  # robust scale (1.4826 MAD) of the fitted points' radial residuals
+
+    @classmethod
+    def fit(cls, points: np.ndarray, sphere: Sphere, line: ContactLine) -> "RadialShape":
+        r, alpha, phi = spherical(points, sphere.centre)
+        u = np.clip(alpha / line(phi), 0.0, 1.0)
+        F = _radial_basis(u, phi)
+        keep = np.ones(r.size, dtype=bool)
+        for _ in range(3):  # trim gross outliers
+            coef = np.linalg.lstsq(F[keep], r[keep], rcond=None)[0]
+            res = r - F @ coef
+            mad = 1.4826 * np.median(np.abs(res[keep])) + 1e-12
+            keep = np.abs(res) < 4 * mad
+        return cls(sphere, line, coef, float(mad))
+
+    def grid(self, s: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Points (m, n, 3) at u = s[i], v = v[j]."""
+        phi = 2 * np.pi * v
+        uu, pp = np.meshgrid(s, phi, indexing="ij")
+        R = (_radial_basis(uu.ravel(), pp.ravel()) @ self.coef).reshape(uu.shape)
+        alpha = s[:, None] * self.line(phi)[None, :]
+        c = self.sphere.centre
+        pts = np.empty(alpha.shape + (3,))
+        pts[..., 0] = c[0] + R * np.sin(alpha) * np.cos(phi)
+        pts[..., 1] = c[1] + R * np.sin(alpha) * np.sin(phi)
+        pts[..., 2] = c[2] + R * np.cos(alpha)
+        pts[0] = c + (0.0, 0.0, R[0].mean())
+        return pts
