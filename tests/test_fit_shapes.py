@@ -19,9 +19,9 @@ def test_ellipsoidal_cap_min_and_max_angle():
     pts, ex = ellipsoid_cap_scan(1.3, 0.9, 1.0, 0.4, n_drop=3000, seed=1)
     s = fit_droplet(pts).summary()
     ca = s["contact_angle_deg"]
-    assert abs(ca["mean"] - ex["theta_mean"]) < 0.75  # arc-length mean; measured -0.47
-    assert abs(ca["min"] - ex["theta_min"]) < 1.0     # measured +0.17
-    assert abs(ca["max"] - ex["theta_max"]) < 3.5     # measured +3.03: a wiggle of the fit near the longest axis
+    assert abs(ca["mean"] - ex["theta_mean"]) < 0.75  # arc-length mean; measured -0.62
+    assert abs(ca["min"] - ex["theta_min"]) < 1.0     # measured +0.33
+    assert abs(ca["max"] - ex["theta_max"]) < 1.0     # measured -0.61
     assert abs(s["volume"] / ex["volume"] - 1) < 5e-3
     assert abs(s["base_area"] / ex["base_area"] - 1) < 5e-3
     assert abs(s["apex_height"] / ex["apex_height"] - 1) < 5e-3

@@ -103,8 +103,12 @@ def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.nd
 
 
 class RadialShape:
-    """r(u, phi): the distance of the drop from the sphere's centre as a low-order smooth function
-    of the direction (about two dozen coefficients), fitted to the drop's points by least squares.
+    """r(w, phi): the distance of the drop from the sphere's centre as a low-order smooth function
+    of the direction (the polar angle alpha as w = alpha / mean(alpha_c), and the azimuth phi; 28
+    coefficients), fitted to the drop's points by least squares. The polar angle is scaled by the
+    line's MEAN angle, not by alpha_c(phi): with u = alpha / alpha_c(phi) the azimuthal modes of
+    the line leak into those of the shape and an ellipsoid needed order 6 terms that rang by 3
+    degrees along its line.
     It holds ellipsoidal and gravity-flattened drops, which the sphere does not, and so makes a
     reference shape for the smoothing that does not pull such drops towards the sphere."""
 
@@ -115,7 +119,7 @@ class RadialShape:
     @classmethod
     def fit(cls, points: np.ndarray, sphere: Sphere, line: ContactLine) -> "RadialShape":
         r, alpha, phi = spherical(points, sphere.centre)
-        u = np.clip(alpha / line(phi), 0.0, 1.0)
+        u = alpha / line.coef[0]
         F = _radial_basis(u, phi)
         keep = np.ones(r.size, dtype=bool)
         for _ in range(3):  # trim gross outliers
@@ -129,8 +133,8 @@ class RadialShape:
         """Points (m, n, 3) at u = s[i], v = v[j]."""
         phi = 2 * np.pi * v
         uu, pp = np.meshgrid(s, phi, indexing="ij")
-        R = (_radial_basis(uu.ravel(), pp.ravel()) @ self.coef).reshape(uu.shape)
         alpha = s[:, None] * self.line(phi)[None, :]
+        R = (_radial_basis((alpha / self.line.coef[0]).ravel(), pp.ravel()) @ self.coef).reshape(uu.shape)
         c = self.sphere.centre
         pts = np.empty(alpha.shape + (3,))
         pts[..., 0] = c[0] + R * np.sin(alpha) * np.cos(phi)
