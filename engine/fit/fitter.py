@@ -195,7 +195,7 @@ class Fitter:
         idx = every if every.size <= MAX_FIT_POINTS else np.sort(
             np.random.default_rng(0).choice(every, MAX_FIT_POINTS, replace=False))
         u, v = start(X[idx])
-        weights = np.ones(idx.size)
+        weights = seed[idx].astype(float)  # the first solve: the seed only (see _near_drop)
         fixed = None if self.options["smoothing"] == "auto" else float(self.options["smoothing"])
         yield 0.35, "least squares"
         for it in range(self.iterations):
