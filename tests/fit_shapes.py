@@ -82,3 +82,39 @@ def gravity_drop_scan(G, b, theta_deg, n_drop=4000, sigma=0.002, seed=0):
     sub = annulus(rng, inner, 1.6 * inner, n_drop / (2 * np.pi * np.trapz(x, s)))
     exact = dict(theta=theta_deg, volume=volume, base_area=np.pi * a * a, apex_height=h, base_radius=a)
     return perturb(rng, np.vstack([drop, sub]), sigma, 0.0, 1.0), exact
+
+
+def engine_drop_scan(substrate, volume, start_angle, grid=20, n_drop=4000, sigma=0.002, seed=0):
+    """A drop relaxed by the engine (free line on ``substrate``, no gravity), sampled uniformly by
+    area on its own NURBS surface, with substrate points outside its contact line out to 1.7.
+    Returns (points, reference) with reference = {theta_mean, theta_min, theta_max (degrees,
+    engine.droplet.diagnostics), line (K, 2) points of the contact line, theta (K,) its angles
+    there, volume}: the engine-known theta(phi) of a drop that is not axisymmetric."""
+    from engine.droplet import spherical_cap
+    from engine.droplet.diagnostics import contact_angles, contact_line_samples
+    from engine.droplet.protocol import make_relaxation
+    drop = spherical_cap(grid, volume=volume, contact_angle=start_angle, contact_line="free")
+    solver = make_relaxation(drop.with_physics(substrate=substrate)).run()
+    assert solver.converged, solver.message
+    S = solver.state.surface
+    (u0, u1), (v0, v1) = S.domain_u, S.domain_v
+    rng = np.random.default_rng(seed)
+    u, v = rng.uniform(u0, u1, 10 * n_drop), rng.uniform(v0, v1, 10 * n_drop)
+    D = S.derivatives(u, v, 1)
+    dA = np.linalg.norm(np.cross(D[:, 1, 0], D[:, 0, 1]), axis=1)  # rejection on the area element
+    drop_pts = D[rng.uniform(0, dA.max(), dA.size) < dA, 0, 0][:n_drop]
+    assert len(drop_pts) == n_drop
+    su, sv = contact_line_samples(solver.state)
+    line = S.derivatives(su, sv, 0)[:, 0, 0]
+    theta = np.degrees(contact_angles(S, "polar", sv))
+    phi, r = np.arctan2(line[:, 1], line[:, 0]), np.hypot(line[:, 0], line[:, 1])
+    order = np.argsort(phi)
+    density = n_drop / solver.diagnostics.area_lv
+    sub = rng.uniform(-1.7, 1.7, (int(density * 4 * 1.7 ** 2), 2))
+    rs, ps = np.hypot(sub[:, 0], sub[:, 1]), np.arctan2(sub[:, 1], sub[:, 0])
+    sub = sub[(rs < 1.7) & (rs > np.interp(ps, phi[order], r[order], period=2 * np.pi))]  # star-shaped line
+    pts = np.vstack([drop_pts, np.column_stack([sub, np.zeros(len(sub))])])
+    ca = solver.diagnostics.contact_angle_deg
+    reference = dict(theta_mean=ca["mean"], theta_min=ca["min"], theta_max=ca["max"], line=line[:, :2],
+                     theta=theta, volume=solver.diagnostics.volume)
+    return perturb(rng, pts, sigma, 0.0, 1.0), reference

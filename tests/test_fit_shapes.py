@@ -6,7 +6,8 @@ import pytest
 
 from engine.fit import fit_droplet
 from engine.fit.synthetic import spherical_cap_scan
-from fit_shapes import ellipsoid_cap_scan, gravity_drop_scan, young_laplace_profile
+from engine.substrate import substrate_from_dict
+from fit_shapes import ellipsoid_cap_scan, engine_drop_scan, gravity_drop_scan, young_laplace_profile
 
 
 def test_young_laplace_profile_without_gravity_is_a_sphere():
@@ -50,3 +51,33 @@ def test_equilibrium_check_tells_rest_from_not():
     assert e_ell["distance_rms"] > 5 * e_cap["distance_rms"]
     assert e_ell["map"].shape == (40, 80)
     assert "equilibrium" in ell.summary()
+
+
+def test_drop_relaxed_on_an_elliptic_patch():
+    """A drop relaxed by the engine with its line pinned on the edge of an elliptic wettable patch
+    (30 degrees inside, 120 outside: Gibbs lets the angle vary along the edge, here 50 to 71
+    degrees; the patch a 48-gon, the engine's drop on a 16 x 16 grid), sampled from its own surface: the fit's theta(phi) against the engine's, pointwise
+    along the line (the fitted line mapped back to the scan's frame)."""
+    from engine.droplet.diagnostics import contact_angles, contact_line_samples
+    t = np.linspace(0, 2 * np.pi, 49)[:-1]  # a 48-gon: the relaxation is 5 times faster than with 96
+    substrate = substrate_from_dict({"young_angle": 120, "patches": [
+        {"shape": "polygon", "vertices": np.column_stack([np.cos(t), 0.7 * np.sin(t)]).tolist(), "young_angle": 30}]})
+    pts, ref = engine_drop_scan(substrate, 0.6, 70.0, grid=16, seed=3)
+    assert ref["theta_max"] - ref["theta_min"] > 15  # far from axisymmetric
+    res = fit_droplet(pts)
+    s = res.summary()
+    ca = s["contact_angle_deg"]
+    assert abs(ca["mean"] - ref["theta_mean"]) < 0.5   # measured +0.19
+    assert abs(ca["min"] - ref["theta_min"]) < 2.5     # measured +1.93: the sharpest bend of the line smoothed
+    assert abs(ca["max"] - ref["theta_max"]) < 1.5     # measured -0.57
+    assert abs(s["volume"] / ref["volume"] - 1) < 5e-3
+    d = res.droplet
+    su, sv = contact_line_samples(d)
+    line = res.frame.to_scan(d.surface.derivatives(su, sv, 0)[:, 0, 0])
+    theta = np.degrees(contact_angles(d.surface, "polar", sv))
+    phi_ref = np.arctan2(ref["line"][:, 1], ref["line"][:, 0])
+    order = np.argsort(phi_ref)
+    exact = np.interp(np.arctan2(line[:, 1], line[:, 0]), phi_ref[order], ref["theta"][order], period=2 * np.pi)
+    err = theta - exact
+    assert np.sqrt(np.mean(err ** 2)) < 1.25           # measured 0.85
+    assert np.abs(err).max() < 3.0                     # measured 2.01
