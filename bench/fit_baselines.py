@@ -14,7 +14,11 @@ Methods, all given the exact plane and the true drop points (the NURBS fit is gi
   circumradius is below alpha = 0.6 base radii (smaller alphas leave holes at this density);
 - side view: a circle fitted to the points of the lower half of each side of the section
   |y| < 0.05 (like OpenDrop's contact-angle mode: two angles, no volume).
-Ball pivoting and Poisson (Open3D) are not run: Open3D does not install in this environment.
+- ball pivoting and screened Poisson (Open3D), with ``--open3d PYTHON``: a Python of a separate
+  throw-away environment holding open3d (never the project's; see bench/open3d_meshes.py) meshes
+  the drop points; the volume is the flux of (0, 0, z) through the triangles (the base on z = 0
+  adds nothing; Poisson's closure below the plane is cut off), the angle from the triangles next to
+  the plane as for the hull.
 ``--plots DIR`` writes the pictures of docs/reconstruction.md.
 """
 from __future__ import annotations
@@ -144,14 +148,50 @@ def side_view(drop, slab=0.05):
     return angles
 
 
+def mesh_volume_and_angles(vertices, triangles, band=0.05):
+    """Volume above z = 0 bounded by a triangle mesh of the drop's surface (the flux of (0, 0, z)
+    through its triangles, oriented away from a point under the drop's axis; triangles whose centre
+    lies below the plane dropped) and the contact angles of its triangles next to the plane."""
+    p = vertices[triangles]
+    p = p[p[:, :, 2].mean(axis=1) > 0]
+    if len(p) == 0:
+        return np.nan, np.array([np.nan])
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # |n| = 2 area
+    c = p.mean(axis=1)
+    axis = np.array([vertices[:, 0].mean(), vertices[:, 1].mean(), 0.5 * vertices[:, 2].max()])
+    n *= np.sign(np.einsum("ij,ij->i", n, c - axis))[:, None]
+    vol = float(np.sum(0.5 * n[:, 2] * c[:, 2]))
+    z = p[:, :, 2]
+    touch = (z.min(axis=1) < band) & (z.max(axis=1) > 0.5 * band)
+    nt = n[touch]
+    ang = np.degrees(np.arctan2(np.hypot(nt[:, 0], nt[:, 1]), nt[:, 2])) if touch.any() else np.array([np.nan])
+    return vol, ang
+
+
+def open3d_meshes(python, drops):
+    """{name: {"ball pivoting": (V, T), "Poisson": (V, T)}} from bench/open3d_meshes.py run by ``python``."""
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        src, dst = os.path.join(tmp, "in.npz"), os.path.join(tmp, "out.npz")
+        np.savez(src, **drops)
+        subprocess.run([python, os.path.join(os.path.dirname(__file__), "open3d_meshes.py"), src, dst], check=True)
+        with np.load(dst) as out:
+            return {name: {"ball pivoting (Open3D)": (out[f"{name}/bpa_v"], out[f"{name}/bpa_t"]),
+                           "Poisson (Open3D)": (out[f"{name}/poisson_v"], out[f"{name}/poisson_t"])}
+                    for name in drops}
+
+
 def _interp_centre(drop):
     from scipy.interpolate import LinearNDInterpolator
     return LinearNDInterpolator(drop[:, :2], drop[:, 2])(0.0, 0.0)
 
 
-def run_all():
+def run_all(open3d_python=None):
     rows = []
-    for name, pts, mask, ex in scans():
+    all_scans = scans()
+    meshed = open3d_meshes(open3d_python, {name: pts[mask] for name, pts, mask, _ in all_scans}) if open3d_python else {}
+    for name, pts, mask, ex in all_scans:
         drop = pts[mask]
         res = fit_droplet(pts)
         s = res.summary()
@@ -177,6 +217,9 @@ def run_all():
             "alpha shape (0.6)": (av, np.nan, np.nan, np.nan),
             "side view arcs": (np.nan, np.mean(sv), min(sv), max(sv)),
         }))
+        for method, (V, T) in meshed.get(name, {}).items():
+            mv, ma = mesh_volume_and_angles(V, T)
+            rows[-1]["methods"][method] = (mv, np.nanmean(ma), np.nanmin(ma), np.nanmax(ma))
     return rows
 
 
@@ -271,10 +314,12 @@ res_scan: dict = {}
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench fit_baselines", description=__doc__.splitlines()[0])
     ap.add_argument("--plots", metavar="DIR", default=None, help="write the documentation's pictures there")
+    ap.add_argument("--open3d", metavar="PYTHON", default=None,
+                    help="a Python with open3d (a separate environment): adds ball pivoting and Poisson")
     args = ap.parse_args(argv)
     for name, pts, _, _ in scans():
         res_scan[name] = pts
-    rows = run_all()
+    rows = run_all(args.open3d)
     print(table(rows))
     if args.plots:
         plots(rows, args.plots)

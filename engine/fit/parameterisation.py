@@ -86,6 +86,7 @@ def reference_grid(sphere: Sphere, line: ContactLine, s: np.ndarray, v: np.ndarr
 
 
 RADIAL_ORDERS = (6, 6)  # (highest power of u, highest azimuthal order) of the radial reference
+RADIAL_FROM = 0.3  # the radial reference leaves out the top: polar angles below this fraction of the line's mean
 
 
 def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.ndarray:
@@ -105,7 +106,9 @@ def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.nd
 class RadialShape:
     """r(w, phi): the distance of the drop from the sphere's centre as a low-order smooth function
     of the direction (the polar angle alpha as w = alpha / mean(alpha_c), and the azimuth phi; 28
-    coefficients), fitted to the drop's points by least squares. The polar angle is scaled by the
+    coefficients), fitted by least squares to the drop's points whose polar angle exceeds 0.3 of the line's
+    mean one (a dimple at the top, 0.08 deep, otherwise moved a 60 degree cap's angle by -1.8 degrees; the
+    smoothing's reference matters where the angle is read, and the data decide the top). The polar angle is scaled by the
     line's MEAN angle, not by alpha_c(phi): with u = alpha / alpha_c(phi) the azimuthal modes of
     the line leak into those of the shape and an ellipsoid needed order 6 terms that rang by 3
     degrees along its line.
@@ -120,6 +123,8 @@ class RadialShape:
     def fit(cls, points: np.ndarray, sphere: Sphere, line: ContactLine) -> "RadialShape":
         r, alpha, phi = spherical(points, sphere.centre)
         u = alpha / line.coef[0]
+        low = u > RADIAL_FROM  # not the top: a dimple there would bend the whole low-order shape
+        r, u, phi = r[low], u[low], phi[low]
         F = _radial_basis(u, phi)
         keep = np.ones(r.size, dtype=bool)
         for _ in range(3):  # trim gross outliers
