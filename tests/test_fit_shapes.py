@@ -20,9 +20,9 @@ def test_ellipsoidal_cap_min_and_max_angle():
     pts, ex = ellipsoid_cap_scan(1.3, 0.9, 1.0, 0.4, n_drop=3000, seed=1)
     s = fit_droplet(pts).summary()
     ca = s["contact_angle_deg"]
-    assert abs(ca["mean"] - ex["theta_mean"]) < 0.75  # arc-length mean; measured -0.62
-    assert abs(ca["min"] - ex["theta_min"]) < 1.0     # measured +0.33
-    assert abs(ca["max"] - ex["theta_max"]) < 1.0     # measured -0.61
+    assert abs(ca["mean"] - ex["theta_mean"]) < 0.75  # arc-length mean; measured -0.51
+    assert abs(ca["min"] - ex["theta_min"]) < 1.0     # measured +0.36
+    assert abs(ca["max"] - ex["theta_max"]) < 1.0     # measured -0.45
     assert abs(s["volume"] / ex["volume"] - 1) < 5e-3
     assert abs(s["base_area"] / ex["base_area"] - 1) < 5e-3
     assert abs(s["apex_height"] / ex["apex_height"] - 1) < 5e-3
@@ -34,8 +34,8 @@ def test_gravity_drop(theta):
     res = fit_droplet(pts)
     s = res.summary()
     ca = s["contact_angle_deg"]
-    assert abs(ca["mean"] - theta) < 0.5  # measured -0.02 (60), -0.12 (120)
-    assert abs(ca["min"] - theta) < 1.0 and abs(ca["max"] - theta) < 1.0  # measured within 0.69
+    assert abs(ca["mean"] - theta) < 0.5  # measured +0.15 (60), -0.33 (120)
+    assert abs(ca["min"] - theta) < 1.0 and abs(ca["max"] - theta) < 1.0  # measured within 0.84
     assert abs(s["volume"] / ex["volume"] - 1) < 5e-3
     assert abs(s["base_area"] / ex["base_area"] - 1) < 1e-2
     assert abs(s["apex_height"] / ex["apex_height"] - 1) < 5e-3
@@ -67,9 +67,9 @@ def test_drop_relaxed_on_an_elliptic_patch():
     res = fit_droplet(pts)
     s = res.summary()
     ca = s["contact_angle_deg"]
-    assert abs(ca["mean"] - ref["theta_mean"]) < 0.5   # measured +0.19
-    assert abs(ca["min"] - ref["theta_min"]) < 2.5     # measured +1.93: the sharpest bend of the line smoothed
-    assert abs(ca["max"] - ref["theta_max"]) < 1.5     # measured -0.57
+    assert abs(ca["mean"] - ref["theta_mean"]) < 0.5   # measured +0.16
+    assert abs(ca["min"] - ref["theta_min"]) < 2.5     # measured +1.90: the sharpest bend of the line smoothed
+    assert abs(ca["max"] - ref["theta_max"]) < 1.5     # measured -0.62
     assert abs(s["volume"] / ref["volume"] - 1) < 5e-3
     d = res.droplet
     su, sv = contact_line_samples(d)
@@ -79,5 +79,5 @@ def test_drop_relaxed_on_an_elliptic_patch():
     order = np.argsort(phi_ref)
     exact = np.interp(np.arctan2(line[:, 1], line[:, 0]), phi_ref[order], ref["theta"][order], period=2 * np.pi)
     err = theta - exact
-    assert np.sqrt(np.mean(err ** 2)) < 1.25           # measured 0.85
-    assert np.abs(err).max() < 3.0                     # measured 2.01
+    assert np.sqrt(np.mean(err ** 2)) < 1.25           # measured 0.86
+    assert np.abs(err).max() < 3.0                     # measured 1.99

@@ -86,7 +86,7 @@ def reference_grid(sphere: Sphere, line: ContactLine, s: np.ndarray, v: np.ndarr
 
 
 RADIAL_ORDERS = (6, 6)  # (highest power of u, highest azimuthal order) of the radial reference
-RADIAL_FROM = 0.3  # the radial reference leaves out the top: polar angles below this fraction of the line's mean
+RADIAL_FROM = 0.3  # ... and leaves out the top: polar angles below this fraction of the line's mean
 
 
 def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.ndarray:
@@ -106,14 +106,15 @@ def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.nd
 class RadialShape:
     """r(w, phi): the distance of the drop from the sphere's centre as a low-order smooth function
     of the direction (the polar angle alpha as w = alpha / mean(alpha_c), and the azimuth phi; 28
-    coefficients), fitted by least squares to the drop's points whose polar angle exceeds 0.3 of the line's
-    mean one (a dimple at the top, 0.08 deep, otherwise moved a 60 degree cap's angle by -1.8 degrees; the
-    smoothing's reference matters where the angle is read, and the data decide the top). The polar angle is scaled by the
-    line's MEAN angle, not by alpha_c(phi): with u = alpha / alpha_c(phi) the azimuthal modes of
-    the line leak into those of the shape and an ellipsoid needed order 6 terms that rang by 3
-    degrees along its line.
-    It holds ellipsoidal and gravity-flattened drops, which the sphere does not, and so makes a
-    reference shape for the smoothing that does not pull such drops towards the sphere."""
+    coefficients), fitted by least squares to the drop's points with w > RADIAL_FROM. It holds
+    ellipsoidal and gravity-flattened drops, which the sphere does not, and so makes a reference
+    shape for the smoothing that does not pull such drops towards uniform angles.
+
+    The polar angle is scaled by the line's MEAN angle, not by alpha_c(phi): with alpha / alpha_c(phi)
+    the line's azimuthal modes leaked into the shape's and an ellipsoid's angle rang by 3 degrees
+    along its line. The top is left out: a dimple there (0.08 deep) bent the whole low-order shape
+    and moved a 60 degree cap's angle by -1.8 degrees; the reference matters where the angle is
+    read, and near the top the data decide."""
 
     def __init__(self, sphere: Sphere, line: ContactLine, coef: np.ndarray, spread: float):
         self.sphere, self.line, self.coef = sphere, line, coef

@@ -9,8 +9,10 @@ an unknown), so the fitted surface has a collapsed apex and its contact line exa
 
 with S(u, v) = sum N_i(u) N_j(v) P_ij (the sparse design matrix A, 16 non-zeros a row for cubics),
 w the robust (Huber) weights, D the second differences of the net along the meridians (through
-the apex between opposite meridians) and along the rings, and P_ref the net of the fitted sphere:
-smoothing pulls towards the sphere, not towards a flat sheet, so it does not shrink a cap.
+the apex between opposite meridians) and along the rings, and P_ref the net of a reference shape
+(the fitted sphere, or for a drop that is clearly not one a smooth radial shape fitted to its
+points, parameterisation.RadialShape): smoothing pulls towards it, not towards a flat sheet, so it
+does not shrink a cap nor make an ellipsoid's or a flattened drop's angle uniform.
 lam = s tr(A'WA) / tr(D'D) makes the smoothing ``s`` dimensionless. The normal matrices are sparse
 products and the systems (about m n unknowns, ~50 non-zeros a row, banded in the natural order of
 rows) stay sparse: SuperLU in the natural order factors one in a few milliseconds, for each s of the
