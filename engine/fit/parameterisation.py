@@ -85,21 +85,22 @@ def reference_grid(sphere: Sphere, line: ContactLine, s: np.ndarray, v: np.ndarr
     return pts
 
 
-RADIAL_ORDERS = (6, 6)  # (highest power of u, highest azimuthal order) of the radial reference
-RADIAL_FROM = 0.3  # ... and leaves out the top: polar angles below this fraction of the line's mean
+RADIAL_ORDERS = (6, 6)  # (highest power of w, highest azimuthal order) of the radial reference
+RADIAL_FROM = 0.3  # the radial reference leaves out the top: w = alpha / mean(alpha_c) below this
 
 
-def _radial_basis(u: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.ndarray:
-    """Columns u^(l + 2j) cos(l phi), u^(l + 2j) sin(l phi) (l + 2j <= K, l <= L): functions of the
-    direction that are smooth at the apex (azimuthal order l vanishes like u^l there)."""
+def _radial_basis(w: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.ndarray:
+    """(N, 28 for the default orders): columns w^(l + 2j) cos(l phi), w^(l + 2j) sin(l phi)
+    (l + 2j <= K, l <= L), functions of the direction that are smooth at the apex (azimuthal order
+    l vanishes like w^l there)."""
     K, L = orders
     cols = []
     for l in range(L + 1):
         for k in range(l, K + 1, 2):
-            uk = u ** k
-            cols.append(uk * np.cos(l * phi))
+            wk = w ** k
+            cols.append(wk * np.cos(l * phi))
             if l:
-                cols.append(uk * np.sin(l * phi))
+                cols.append(wk * np.sin(l * phi))
     return np.column_stack(cols)
 
 
@@ -123,10 +124,12 @@ class RadialShape:
     @classmethod
     def fit(cls, points: np.ndarray, sphere: Sphere, line: ContactLine) -> "RadialShape":
         r, alpha, phi = spherical(points, sphere.centre)
-        u = alpha / line.coef[0]
-        low = u > RADIAL_FROM  # not the top: a dimple there would bend the whole low-order shape
-        r, u, phi = r[low], u[low], phi[low]
-        F = _radial_basis(u, phi)
+        w = alpha / line.coef[0]
+        low = w > RADIAL_FROM  # not the top: a dimple there would bend the whole low-order shape
+        r, w, phi = r[low], w[low], phi[low]
+        F = _radial_basis(w, phi)
+        if r.size < 4 * F.shape[1]:  # too few points for the shape: never preferred to the sphere
+            return cls(sphere, line, np.zeros(F.shape[1]), float("inf"))
         keep = np.ones(r.size, dtype=bool)
         for _ in range(3):  # trim gross outliers
             coef = np.linalg.lstsq(F[keep], r[keep], rcond=None)[0]
