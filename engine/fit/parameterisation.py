@@ -83,3 +83,71 @@ def reference_grid(sphere: Sphere, line: ContactLine, s: np.ndarray, v: np.ndarr
     pts[..., 2] = c[2] + R * np.cos(alpha)
     pts[0] = c + (0.0, 0.0, R)
     return pts
+
+
+RADIAL_ORDERS = (6, 6)  # (highest power of w, highest azimuthal order) of the radial reference
+RADIAL_FROM = 0.3  # the radial reference leaves out the top: w = alpha / mean(alpha_c) below this
+
+
+def _radial_basis(w: np.ndarray, phi: np.ndarray, orders=RADIAL_ORDERS) -> np.ndarray:
+    """(N, 28 for the default orders): columns w^(l + 2j) cos(l phi), w^(l + 2j) sin(l phi)
+    (l + 2j <= K, l <= L), functions of the direction that are smooth at the apex (azimuthal order
+    l vanishes like w^l there)."""
+    K, L = orders
+    cols = []
+    for l in range(L + 1):
+        for k in range(l, K + 1, 2):
+            wk = w ** k
+            cols.append(wk * np.cos(l * phi))
+            if l:
+                cols.append(wk * np.sin(l * phi))
+    return np.column_stack(cols)
+
+
+class RadialShape:
+    """r(w, phi): the distance of the drop from the sphere's centre as a low-order smooth function
+    of the direction (the polar angle alpha as w = alpha / mean(alpha_c), and the azimuth phi; 28
+    coefficients), fitted by least squares to the drop's points with w > RADIAL_FROM. It holds
+    ellipsoidal and gravity-flattened drops, which the sphere does not, and so makes a reference
+    shape for the smoothing that does not pull such drops towards uniform angles.
+
+    The polar angle is scaled by the line's MEAN angle, not by alpha_c(phi): with alpha / alpha_c(phi)
+    the line's azimuthal modes leaked into the shape's and an ellipsoid's angle rang by 3 degrees
+    along its line. The top is left out: a dimple there (0.08 deep) bent the whole low-order shape
+    and moved a 60 degree cap's angle by -1.8 degrees; the reference matters where the angle is
+    read, and near the top the data decide."""
+
+    def __init__(self, sphere: Sphere, line: ContactLine, coef: np.ndarray, spread: float):
+        self.sphere, self.line, self.coef = sphere, line, coef
+        self.spread = spread  # robust scale (1.4826 MAD) of the fitted points' radial residuals
+
+    @classmethod
+    def fit(cls, points: np.ndarray, sphere: Sphere, line: ContactLine) -> "RadialShape":
+        r, alpha, phi = spherical(points, sphere.centre)
+        w = alpha / line.coef[0]
+        low = w > RADIAL_FROM  # not the top: a dimple there would bend the whole low-order shape
+        r, w, phi = r[low], w[low], phi[low]
+        F = _radial_basis(w, phi)
+        if r.size < 4 * F.shape[1]:  # too few points for the shape: never preferred to the sphere
+            return cls(sphere, line, np.zeros(F.shape[1]), float("inf"))
+        keep = np.ones(r.size, dtype=bool)
+        for _ in range(3):  # trim gross outliers
+            coef = np.linalg.lstsq(F[keep], r[keep], rcond=None)[0]
+            res = r - F @ coef
+            mad = 1.4826 * np.median(np.abs(res[keep])) + 1e-12
+            keep = np.abs(res) < 4 * mad
+        return cls(sphere, line, coef, float(mad))
+
+    def grid(self, s: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Points (m, n, 3) at u = s[i], v = v[j]."""
+        phi = 2 * np.pi * v
+        uu, pp = np.meshgrid(s, phi, indexing="ij")
+        alpha = s[:, None] * self.line(phi)[None, :]
+        R = (_radial_basis((alpha / self.line.coef[0]).ravel(), pp.ravel()) @ self.coef).reshape(uu.shape)
+        c = self.sphere.centre
+        pts = np.empty(alpha.shape + (3,))
+        pts[..., 0] = c[0] + R * np.sin(alpha) * np.cos(phi)
+        pts[..., 1] = c[1] + R * np.sin(alpha) * np.sin(phi)
+        pts[..., 2] = c[2] + R * np.cos(alpha)
+        pts[0] = c + (0.0, 0.0, R[0].mean())
+        return pts
