@@ -104,3 +104,24 @@ class SolverProperties:
             for name, value in before.items():
                 setattr(obj.droplet, name, value)
             raise
+
+
+class ModalRun:
+    """The timer, progress bar and status-bar text of a modal droplet run (relax, protocol).
+
+    The operator sets ``self._timer`` (``event_timer_add``) and ``self._uid`` (the droplet's uid,
+    registered with ``running.start``) when its run starts; ``_finish`` undoes all of it.
+    """
+
+    def _status(self, context, text) -> None:
+        workspace = getattr(context, "workspace", None)
+        if workspace is not None:
+            workspace.status_text_set(text)
+
+    def _finish(self, context) -> None:
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        running.stop(self._uid)
+        self._status(context, None)
+        display.redraw(context)

@@ -16,7 +16,7 @@ from bpy.props import FloatProperty
 
 from .. import bake, display, engine_link, records, running, settings, snapshot, store
 from ..properties import add_properties, solver_properties
-from .common import USER_ERRORS, SolverProperties, fail
+from .common import USER_ERRORS, ModalRun, SolverProperties, fail
 
 TIMER_INTERVAL_S = 1.0 / 60.0
 
@@ -60,7 +60,7 @@ def advance_synchronously(op, context, advance):
     return obj, solver
 
 
-class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
+class DROPLET_OT_relax(ModalRun, SolverProperties, bpy.types.Operator):
     """Relax the droplet to its capillary equilibrium (Esc or right-click cancels and restores)"""
     bl_idname = "droplet.relax"
     bl_label = "Relax Droplet"
@@ -155,19 +155,6 @@ class DROPLET_OT_relax(SolverProperties, bpy.types.Operator):
         self._finish(context)
         report_outcome(self, obj, solver)
         return {"FINISHED"}
-
-    def _status(self, context, text) -> None:
-        workspace = getattr(context, "workspace", None)
-        if workspace is not None:
-            workspace.status_text_set(text)
-
-    def _finish(self, context) -> None:
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        running.stop(self._uid)
-        self._status(context, None)
-        display.redraw(context)
 
     def _abort(self, context) -> None:
         """End the run and put back what was there before it."""

@@ -13,7 +13,7 @@ import bpy
 from bpy.props import FloatProperty
 
 from .. import display, engine_link, running, store
-from ..operators.common import USER_ERRORS, SolverProperties, fail, poll_droplet_where
+from ..operators.common import USER_ERRORS, ModalRun, SolverProperties, fail, poll_droplet_where
 from ..operators.export import _DropletExport
 from ..properties import add_properties, solver_properties
 from . import plot_image
@@ -23,7 +23,7 @@ from .run import ProtocolRun, capture, commit, jumps_of, parse_volumes, restore,
 TIMER_INTERVAL_S = 1.0 / 60.0
 
 
-class DROPLET_OT_protocol(SolverProperties, bpy.types.Operator):
+class DROPLET_OT_protocol(ModalRun, SolverProperties, bpy.types.Operator):
     """Step the droplet through a sequence of volumes, each relaxed from the previous state (Esc or
     right-click cancels and restores); each state is baked to a shape key on the timeline"""
     bl_idname = "droplet.protocol"
@@ -140,19 +140,6 @@ class DROPLET_OT_protocol(SolverProperties, bpy.types.Operator):
         self._finish(context)
         self._report(obj, run)
         return {"FINISHED"}
-
-    def _status(self, context, text) -> None:
-        workspace = getattr(context, "workspace", None)
-        if workspace is not None:
-            workspace.status_text_set(text)
-
-    def _finish(self, context) -> None:
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        running.stop(self._uid)
-        self._status(context, None)
-        display.redraw(context)
 
     def _abort(self, context) -> None:
         obj = self._object()
