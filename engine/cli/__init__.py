@@ -15,6 +15,7 @@ import sys
 from contextlib import redirect_stderr, redirect_stdout
 from dataclasses import dataclass
 
+from ..blas_threads import single_blas_thread
 from . import fit, loft_table, protocol, relax, sweep
 
 COMMANDS = (relax, loft_table, protocol, fit, sweep)
@@ -46,9 +47,13 @@ def command_parsers() -> dict[str, argparse.ArgumentParser]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; its exit status. Every command runs with one BLAS thread (the engine's small
+    dense kernels are faster so, and a sweep's single-threaded workers then compute exactly what a
+    serial run of the same command prints)."""
     args = build_parser().parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        with single_blas_thread():
+            return int(args.func(args) or 0)
     except ValueError as exc:  # bad input that only the engine can judge: one line, non-zero exit
         print(f"{PROG} {args.command}: error: {exc}", file=sys.stderr)
         return 2
