@@ -2,20 +2,9 @@
 its numbers in the Fit panel and its points coloured by their distance to the fitted surface."""
 from __future__ import annotations
 
-import bpy
-
+from ..registration import registrar
 from . import operators, panel, properties
 
 CLASSES = (*operators.CLASSES, *panel.CLASSES)
 
-
-def register() -> None:
-    properties.register()
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
-
-
-def unregister() -> None:
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)
-    properties.unregister()
+register, unregister = registrar(properties, CLASSES)

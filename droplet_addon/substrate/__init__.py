@@ -2,22 +2,9 @@
 loaded from the engine's JSON format or painted; the droplet's pick of one and its hysteresis."""
 from __future__ import annotations
 
-import bpy
-
+from ..registration import registrar
 from . import operators, panel, properties
 
 CLASSES = (*operators.CLASSES, *panel.CLASSES)
 
-
-def register() -> None:
-    properties.register()
-    for cls in CLASSES:
-        bpy.utils.register_class(cls)
-    panel.register()
-
-
-def unregister() -> None:
-    panel.unregister()
-    for cls in reversed(CLASSES):
-        bpy.utils.unregister_class(cls)
-    properties.unregister()
+register, unregister = registrar(properties, CLASSES, after=panel.register, before_undo=panel.unregister)
