@@ -67,3 +67,24 @@ def test_pairs_without_positive_curvature_are_skipped():
     lbfgs.remember(np.array([1.0, 0, 0]), np.array([-1.0, 0, 0]), 0.0)
     lbfgs.apply(metric, np.eye(3)[:, :2])
     assert len(lbfgs) == 0
+
+
+def test_masked_metric_is_the_inverse_of_the_free_block():
+    """Pinned contact points: the solver's metric solve on the free unknowns F is K_FF^-1 (the
+    metric of the subspace it iterates in; checked against a dense solve of that block) and zero
+    on the pinned ones, for one column and for two."""
+    from engine.droplet.preconditioner import Metric
+    from engine.droplet.solvers.equilibrium import _MaskedMetric
+    rng = np.random.default_rng(3)
+    n = 40
+    A = sp.random(n, n, density=0.15, random_state=4)
+    K = sp.csc_matrix(A @ A.T + sp.identity(n) * 2.0)
+    free = np.ones(n)
+    free[[3, 17, 18, 39]] = 0.0
+    masked = _MaskedMetric(Metric(K), free)
+    F = np.flatnonzero(free)
+    G = rng.normal(size=(n, 2))
+    expected = np.zeros((n, 2))
+    expected[F] = np.linalg.solve(K.toarray()[np.ix_(F, F)], G[F])
+    np.testing.assert_allclose(masked.solve(G), expected, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(masked.solve(G[:, 0]), expected[:, 0], rtol=1e-10, atol=1e-12)

@@ -434,15 +434,26 @@ class EquilibriumSolver(Stepper):
 
 
 class _MaskedMetric:
-    """K^-1 restricted to the moving unknowns: solve(x) = F K^-1 (F x), F = diag(free). Positive
-    semi-definite, zero on the pinned unknowns, so quasi-Newton steps leave them where they are."""
+    """The metric restricted to the moving unknowns: solve(x) = K_FF^-1 x_F on the free unknowns F,
+    zero on the pinned ones E, so quasi-Newton steps leave them where they are. K_FF^-1 comes from
+    K's factorisation by the bordered (Schur complement) identity, with Z = K^-1 E and S = E^T Z:
+    K_FF^-1 x_F = (K^-1 x - Z S^-1 (K^-1 x)_E)_F for x_E = 0 (a rank-k correction, k pinned points;
+    F K^-1 F instead, the plain masking, preconditions the pinned points' neighbours poorly)."""
 
     def __init__(self, metric: Metric, free: np.ndarray):
         self.metric, self.free = metric, free
+        self._pinned = np.flatnonzero(free == 0)
+        E = np.zeros((free.size, self._pinned.size))
+        E[self._pinned, np.arange(self._pinned.size)] = 1.0
+        self._Z = metric.solve(E) if self._pinned.size else E
+        self._S = self._Z[self._pinned] if self._pinned.size else None
 
     def solve(self, g: np.ndarray) -> np.ndarray:
         f = self.free if g.ndim == 1 else self.free[:, None]
-        return f * self.metric.solve(f * g)
+        y = self.metric.solve(f * g)
+        if self._S is not None:
+            y = y - self._Z @ np.linalg.solve(self._S, y[self._pinned])
+        return f * y
 
 
 def _grid_spacing(points: np.ndarray) -> float:
