@@ -54,6 +54,10 @@ _RESAMPLES = 20     # resamples of a partly pinned line per relaxation
 _RESAMPLE_QUALITY = 0.25  # a partly pinned line's grid is resampled this far off target (spacings;
                           # not again at convergence: that raised the energy it then settled at)
 _DWELL_MARGIN = 10.0  # degrees: a dwelling point is pinned only this far inside its Gibbs interval
+_MEMORY = 40  # L-BFGS pairs of the inner solves (unless given): next to a line on a step edge the
+              # Hessian is far from the metric (the spline turns a corner there), and 10 pairs
+              # converge linearly slowly (a partly pinned line on stripes: 116 steps with 10, 47 with 40,
+              # to the same energy to 1e-14)
 
 
 def _edge_distances(state: Droplet, P: np.ndarray) -> np.ndarray:
@@ -93,7 +97,7 @@ class HysteresisRelaxation(Stepper):
         if droplet.physics.pinned or droplet.layout != "polar" or droplet.physics.substrate is None:
             raise ValueError("hysteresis: needs a polar grid with a free line on a substrate")
         super().__init__(droplet, max_steps, tol)
-        self.options = options
+        self.options = {"memory": _MEMORY, **options}
         n = droplet.shape[1]
         self.edges_only = not droplet.physics.substrate.has_hysteresis
         self.released = np.ones(n, dtype=int) if self.edges_only else np.zeros(n, dtype=int)
