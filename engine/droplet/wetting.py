@@ -159,13 +159,13 @@ class SharpWetting:
         if not len(which):
             return empty
         coef = power[k // SAMPLES_PER_SPAN]  # (q, p + 1, 2)
+        level = self._level_polynomials(edges, kind, which, coef)  # g(s) of each crossing's span
         a = (k % SAMPLES_PER_SPAN) / SAMPLES_PER_SPAN
         b = a + 1.0 / SAMPLES_PER_SPAN
         ga, gb = g[which, k], nxt[which, k]
         s = np.clip(a + (b - a) * ga / np.where(ga - gb == 0, 1.0, ga - gb), a, b)  # regula falsi start
         for _ in range(_NEWTON):
-            C, T = _horner(coef, s)
-            gv, dg = self._level(edges, kind, which, C, T)
+            gv, dg = _horner_scalar(level, s)
             same = (gv > 0) == (ga > 0)
             a, b, ga = np.where(same, s, a), np.where(same, b, s), np.where(same, gv, ga)
             with np.errstate(divide="ignore", invalid="ignore"):
@@ -181,15 +181,37 @@ class SharpWetting:
         return v, which, _horner(coef, s)[0]
 
     @staticmethod
-    def _level(edges, kind, which, C, T):
+    def _level_polynomials(edges, kind, which, coef: np.ndarray) -> np.ndarray:
+        """The level function along each crossing's span as a polynomial in s (q, degree + 1),
+        lowest power first: n . (C(s) - a) (degree p) for a segment, |C(s) - c|^2 - r^2 (degree 2p)
+        for a circle; the Newton iteration then evaluates one scalar polynomial per crossing."""
         if kind == "segment":
             S = edges.segments[which]
             d = S[:, 2:] - S[:, :2]
             n = np.stack([-d[:, 1], d[:, 0]], axis=1)
-            return np.sum(n * (C - S[:, :2]), axis=1), np.sum(n * T, axis=1)
+            level = np.einsum("qik,qk->qi", coef, n)
+            level[:, 0] -= np.sum(n * S[:, :2], axis=1)
+            return level
         K = edges.circles[which]
-        r = C - K[:, :2]
-        return np.sum(r * r, axis=1) - K[:, 2] ** 2, 2.0 * np.sum(r * T, axis=1)
+        r = coef.copy()
+        r[:, 0] -= K[:, :2]
+        p = coef.shape[1] - 1
+        square = np.einsum("qik,qjk->qij", r, r)
+        level = np.zeros((len(which), 2 * p + 1))
+        for i in range(p + 1):  # the product's coefficients: sums along the anti-diagonals
+            level[:, i:i + p + 1] += square[:, i]
+        level[:, 0] -= K[:, 2] ** 2
+        return level
+
+
+def _horner_scalar(coef: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """g(s) and g'(s) (q,) of polynomials coef (q, degree + 1) (lowest power first) at s (q,)."""
+    g = coef[:, -1].copy()
+    dg = np.zeros_like(g)
+    for i in range(coef.shape[1] - 2, -1, -1):
+        dg = dg * s + g
+        g = g * s + coef[:, i]
+    return g, dg
 
 
 def tangent_plane_angles(C: np.ndarray, su: np.ndarray, sv: np.ndarray, topography) -> np.ndarray:

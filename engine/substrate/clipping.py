@@ -236,7 +236,7 @@ def edge_sum(edges: Edges, seg_cuts: list, circ_cuts: list, f, polygon: np.ndarr
             mid, d, p0, p1 = mid[inside], d[inside], p0[inside], p1[inside]
             left = np.stack([-d[:, 1], d[:, 0]], axis=1)
             left *= (eps / np.hypot(left[:, 0], left[:, 1]))[:, None]
-            jump = f(mid[:, 0] + left[:, 0], mid[:, 1] + left[:, 1]) - f(mid[:, 0] - left[:, 0], mid[:, 1] - left[:, 1])
+            jump = _jump(f, mid, left)
             total += float(np.sum(jump * 0.5 * (p0[:, 0] + p1[:, 0]) * (p1[:, 1] - p0[:, 1])))
     if len(K):
         rows, lo, hi = [], [], []
@@ -255,11 +255,17 @@ def edge_sum(edges: Edges, seg_cuts: list, circ_cuts: list, f, polygon: np.ndarr
         if np.any(inside):
             cx, cy, r, lo, hi, m = cx[inside], cy[inside], r[inside], lo[inside], hi[inside], m[inside]
             inner = np.stack([-np.cos(m), -np.sin(m)], axis=1) * eps  # left of a counter-clockwise circle
-            mx, my = cx + r * np.cos(m), cy + r * np.sin(m)
-            jump = f(mx + inner[:, 0], my + inner[:, 1]) - f(mx - inner[:, 0], my - inner[:, 1])
+            jump = _jump(f, np.stack([cx + r * np.cos(m), cy + r * np.sin(m)], axis=1), inner)
             xdy = cx * r * (np.sin(hi) - np.sin(lo)) + r * r * (0.5 * (hi - lo) + 0.25 * (np.sin(2 * hi) - np.sin(2 * lo)))
             total += float(np.sum(jump * xdy))
     return total
+
+
+def _jump(f, mid: np.ndarray, left: np.ndarray) -> np.ndarray:
+    """f(mid + left) - f(mid - left) (k,) for points mid and offsets left (k, 2), in one query of f."""
+    side = np.concatenate([mid + left, mid - left])
+    values = np.asarray(f(side[:, 0], side[:, 1]), float)
+    return values[:len(mid)] - values[len(mid):]
 
 
 def edge_distance(edges: Edges, Q: np.ndarray) -> np.ndarray:
