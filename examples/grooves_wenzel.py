@@ -58,18 +58,10 @@ def relax_on_grooves(wavelength: float, grid: int = 48, young: float = YOUNG, sl
     return solver, sub
 
 
-def _circle_angle(r: np.ndarray, z: np.ndarray) -> float:
-    """Angle (degrees, through the liquid) at z = 0 of the circle fitted to profile points (r, z)."""
-    M = np.column_stack([r, z, np.ones_like(r)])
-    a2, b2, c2 = np.linalg.lstsq(M, r * r + z * z, rcond=None)[0]
-    a, b = a2 / 2, b2 / 2
-    rho = np.sqrt(c2 + a * a + b * b)
-    return float(np.degrees(np.arccos(np.clip(-b / rho, -1.0, 1.0))))
-
-
 def apparent_angles(droplet, topography, center_x: float) -> dict:
     """theta_par, theta_perp (circle fits, see the module), aspect (along / across), apex height."""
     from engine.droplet.frame import to_world
+    from engine.droplet.goniometer import circle_fit_angle
     surf = droplet.surface
     (u0, u1), (v0, v1) = surf.domain_u, surf.domain_v
     v = np.linspace(v0, v1, 721)[:-1]
@@ -82,7 +74,7 @@ def apparent_angles(droplet, topography, center_x: float) -> dict:
         P = to_world(surf.evaluate(u, np.full_like(u, vq)), topography)
         r, z = np.abs(P[:, axis] - origin), P[:, 2]
         keep = (z > 0.2 * z.max()) & (u > u[np.argmax(z)])
-        out[name] = _circle_angle(r[keep], z[keep])
+        out[name] = circle_fit_angle(r[keep], z[keep])
     out["apex_height"] = float(to_world(surf.evaluate(u, np.full_like(u, v0)), topography)[:, 2].max())
     return out
 

@@ -7,7 +7,8 @@ Typical use::
     solver = relax(drop)                       # or make_solver(drop) and step() yourself
     print(solver.diagnostics.contact_angle_deg)
 """
-from .cap import Cap, cap_from_base_and_angle, cap_from_base_and_volume, cap_from_volume_and_angle
+from .cap import (Cap, cap_from_base_and_angle, cap_from_base_and_volume, cap_from_height_and_volume,
+                  cap_from_volume_and_angle)
 from .diagnostics import Diagnostics, diagnose
 from .frame import from_world, to_world
 from .mesh import (ControlGrid, SurfaceMesh, Tessellator, control_grid, control_grid_vertices, grid_indices,

@@ -52,6 +52,18 @@ def cap_from_base_and_volume(base_radius: float, volume: float) -> Cap:
     return _cap(a, h)
 
 
+def cap_from_height_and_volume(height: float, volume: float) -> Cap:
+    """The cap of height h holding volume V: a^2 = (6 V / (pi h) - h^2) / 3, which needs
+    h < (6 V / pi)^(1/3) (the height of a cylinder-free cap of zero base: a sphere's limit)."""
+    h = _positive(height, "height")
+    V = _positive(volume, "volume")
+    a2 = (6.0 * V / (np.pi * h) - h * h) / 3.0
+    if not a2 > 0:
+        raise ValueError(f"height must be below (6 V / pi)^(1/3) = {np.cbrt(6 * V / np.pi):.6g} for volume {V}, "
+                         f"got {h}")
+    return _cap(np.sqrt(a2), h)
+
+
 def cap_from_volume_and_angle(volume: float, contact_angle: float) -> Cap:
     """The cap of volume V meeting the substrate at angle theta (radians)."""
     V = _positive(volume, "volume")
