@@ -12,12 +12,12 @@ the height, mean over 8 meridians, ``goniometer.side_view_angles``); ``height`` 
 drop's volume and apex height; ``area`` the cap of the volume over a disk of the base area (the
 area inside the contact curve). The homogenised energy of a cap at angle theta,
 E_hom(theta) = A_lv - cos(theta_CB) pi a^2, has its minimum E_CB at theta_CB (Cassie-Baxter); a
-state's pinning energy is E - E_hom(its side angle). Also one volume protocol (inflate, deflate)
+state's pinning gain is E_hom(its side angle) - E. Also one volume protocol (inflate, deflate)
 at pitch 0.125: the experimentalist's pinning spread.
 
 Prints the tables of docs/substrates.md. Relaxations are cached in the JSON file ``--cache``
 (default: pillar_states.json in the system's temporary directory): a rerun only plots. The full
-study takes ~30 min on one core.
+study takes ~40 min of one core.
 """
 from __future__ import annotations
 
@@ -46,9 +46,10 @@ VOLUME, YOUNG, F, ROWS = 1.0, 110.0, 0.25, 16
 COLUMNS = {0.5: 16, 0.25: 24, 0.1667: 32, 0.125: 40, 0.1: 48, 0.0625: 64}
 START_ANGLES = (135.0, 140.0, 144.0, 147.0, 150.0, 153.0, 157.0, 165.0)
 SHIFTS = ((0.0, 0.0), (0.25, 0.125))          # start centre shift, in pitches
-# fewer starts at the two smallest pitches (their relaxations cost 10-50 s each): the band's ends
-# centred, three angles near theta_CB centred and shifted
-_FEW = [(a, SHIFTS[0]) for a in (135.0, 165.0)] + [(a, s) for a in (140.0, 147.0, 153.0) for s in SHIFTS]
+# fewer starts at the two smallest pitches (their relaxations cost 20-150 s each): the band's ends
+# centred, five angles near theta_CB centred and shifted
+_FEW = [(a, SHIFTS[0]) for a in (135.0, 165.0)] + [(a, s) for a in (140.0, 144.0, 147.0, 150.0, 153.0)
+                                                    for s in SHIFTS]
 SMALL_PITCH_STARTS = {0.1: _FEW, 0.0625: _FEW}
 PROTOCOL_PITCH, PROTOCOL_START = 0.125, 147.0
 PROTOCOL_VOLUMES = tuple(np.round(np.r_[np.linspace(1.0, 1.8, 9), np.linspace(1.8, 0.5, 14)[1:]], 4))
@@ -56,6 +57,9 @@ PROTOCOL_VOLUMES = tuple(np.round(np.r_[np.linspace(1.0, 1.8, 9), np.linspace(1.
 
 def cassie_angle(f: float = F, young: float = YOUNG) -> float:
     return float(np.degrees(np.arccos(f * (np.cos(np.radians(young)) + 1) - 1)))
+
+
+R_CB = cap_from_volume_and_angle(VOLUME, np.radians(cassie_angle())).sphere_radius
 
 
 def homogenised_energy(theta_deg, volume: float = VOLUME, f: float = F) -> np.ndarray:
@@ -160,8 +164,6 @@ def summary(states: list[dict]) -> list[dict]:
                      "distinct": len({round(s["energy"], 4) for s in ok})})
     return rows
 
-
-R_CB = cap_from_volume_and_angle(VOLUME, np.radians(cassie_angle())).sphere_radius
 
 
 def print_tables(rows: list[dict], protocol: dict) -> None:
