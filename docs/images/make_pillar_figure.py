@@ -17,7 +17,7 @@ at pitch 0.125: the experimentalist's pinning spread.
 
 Prints the tables of docs/substrates.md. Relaxations are cached in the JSON file ``--cache``
 (default: pillar_states.json in the system's temporary directory): a rerun only plots. The full
-study takes ~40 min of one core.
+study took ~50 min on a busy two-core machine.
 """
 from __future__ import annotations
 
