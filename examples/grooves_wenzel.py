@@ -44,18 +44,60 @@ def wenzel_angle(young: float = YOUNG, slope: float = SLOPE) -> float:
     return float(np.degrees(np.arccos(np.clip(roughness(slope) * np.cos(np.radians(young)), -1, 1))))
 
 
+def cap_energy(theta: float, volume: float = VOLUME, young: float = YOUNG, r: float = 1.0) -> float:
+    """A_lv - r cos(theta_Y) A_base of the spherical cap of `volume` at angle `theta` (degrees) on a
+    plane: the homogenised energy of a cap on a substrate of roughness r (lowest at theta_W)."""
+    c = np.cos(np.radians(theta))
+    R = (3 * volume / (np.pi * (2 - 3 * c + c ** 3))) ** (1 / 3)
+    return float(2 * np.pi * R * R * (1 - c) - r * np.cos(np.radians(young)) * np.pi * (R * R * (1 - c * c)))
+
+
+def wenzel_energy(young: float = YOUNG, slope: float = SLOPE, volume: float = VOLUME) -> float:
+    """E_W: the Wenzel cap's energy, the homogenised global minimum at `volume` (mean plane z = 0)."""
+    return cap_energy(wenzel_angle(young, slope), volume, young, roughness(slope))
+
+
+def cap_angle(volume: float, area: float) -> float:
+    """Angle (degrees) of the spherical cap of `volume` over a disk of `area`: h (3 a^2 + h^2) pi / 6 = V."""
+    a = np.sqrt(area / np.pi)
+    # the cubic h^3 + 3 a^2 h - 6 V / pi = 0 has one real root (Cardano)
+    q = 3 * volume / np.pi
+    d = np.sqrt(q * q + a ** 6)
+    h = np.cbrt(q + d) + np.cbrt(q - d)
+    return float(np.degrees(2 * np.arctan2(h, a)))
+
+
 def relax_on_grooves(wavelength: float, grid: int = 48, young: float = YOUNG, slope: float = SLOPE,
-                     volume: float = VOLUME, max_steps: int = 800):
-    """The relaxed solver and the substrate of a drop started in the trough at x = L / 2."""
+                     volume: float = VOLUME, max_steps: int = 800, start_angle: float | None = None,
+                     center_x: float | None = None):
+    """The relaxed solver and the substrate of a drop started as the flat cap at `start_angle`
+    (default the Young angle) centred at (center_x, 0) (default the trough at x = L / 2)."""
     from engine.droplet import make_solver
     from engine.droplet.placement import cap_on_substrate
     from engine.substrate import substrate_from_dict
     topo = {"kind": "sinusoid", "amplitude": slope * wavelength / (2 * np.pi), "wavelength": wavelength}
     sub = substrate_from_dict({"young_angle": young, "topography": topo})
-    start = cap_on_substrate(sub, grid, 3, volume, young, (wavelength / 2, 0.0))
+    start = cap_on_substrate(sub, grid, 3, volume, young if start_angle is None else start_angle,
+                             (wavelength / 2 if center_x is None else center_x, 0.0))
     solver = make_solver(start, max_steps=max_steps)
     solver.run()
     return solver, sub
+
+
+def base_measures(droplet, topography, points: int = 4000) -> dict:
+    """The plan-view base area (inside the contact line) and the volume above the grooves' mean plane
+    z = 0, V + integral over the base of s dx dy. For one-way grooves s = A cos(k x) the integral is
+    the line integral of S(x) dy around the contact line (Green), S = A sin(k x) / k; the line is
+    sampled at `points` points (midpoint rule on a smooth closed curve)."""
+    surf = droplet.surface
+    v = np.linspace(*surf.domain_v, points + 1)[:-1]
+    line = surf.evaluate(np.full_like(v, surf.domain_u[1]), v)
+    x, y = line[:, 0], line[:, 1]
+    x1, y1 = np.roll(x, -1), np.roll(y, -1)
+    area = float(0.5 * np.sum(x * y1 - x1 * y))
+    k = 2 * np.pi / topography.wavelength
+    S = topography.amplitude * np.sin(k * 0.5 * (x + x1)) / k
+    return {"base_area": area, "mean_volume": float(droplet.physics.volume + np.sum(S * (y1 - y)))}
 
 
 def _circle_angle(r: np.ndarray, z: np.ndarray) -> float:
@@ -87,49 +129,122 @@ def apparent_angles(droplet, topography, center_x: float) -> dict:
     return out
 
 
-def study(wavelengths=WAVELENGTHS, grid: int = 48) -> list[dict]:
+def start_set(young: float = YOUNG, slope: float = SLOPE) -> list[tuple[float, str]]:
+    """The starts of the multi-start study: flat caps at theta_W - 10, theta_W and theta_Y + 10 degrees,
+    centred in a trough and on a crest."""
+    tw = wenzel_angle(young, slope)
+    return [(angle, where) for angle in (tw - 10.0, tw, young + 10.0) for where in ("trough", "crest")]
+
+
+def relax_start(wavelength: float, angle: float, where: str, grid: int) -> dict:
+    """One relaxation of the multi-start study and its measures (see the module)."""
+    solver, sub = relax_on_grooves(wavelength, grid, start_angle=angle,
+                                   center_x=wavelength / 2 if where == "trough" else 0.0, max_steps=1500)
+    center = 0.5 * wavelength if where == "trough" else 0.0
+    m = apparent_angles(solver.state, sub.topography, center)
+    b = base_measures(solver.state, sub.topography)
+    d = solver.diagnostics
+    return {"wavelength": wavelength, "start_angle": angle, "start": where, "grid": grid,
+            "converged": bool(solver.converged), "message": solver.message, "steps": solver.steps,
+            "energy": d.energy, "energy_gap": d.energy - wenzel_energy(), **m, **b,
+            "theta_cap": cap_angle(b["mean_volume"], b["base_area"]),
+            "local_min": d.contact_angle_deg["min"], "local_max": d.contact_angle_deg["max"]}
+
+
+def study(wavelengths=WAVELENGTHS, grid: int = 64, cache: Path | None = None) -> list[dict]:
+    """Every start at every wavelength; rows already in `cache` (JSON lines) are read, not redone."""
+    import json
+    done = {}
+    if cache is not None and cache.exists():
+        for line in cache.read_text().splitlines():
+            row = json.loads(line)
+            done[(row["wavelength"], row["start_angle"], row["start"], row["grid"])] = row
     rows = []
     for L in wavelengths:
-        solver, sub = relax_on_grooves(L, grid)
-        m = apparent_angles(solver.state, sub.topography, L / 2)
-        ca = solver.diagnostics.contact_angle_deg
-        rows.append({"wavelength": L, **m, "converged": solver.converged, "steps": solver.steps,
-                     "local_min": ca["min"], "local_max": ca["max"]})
-        print(f"L = {L:5.3f}: aspect {m['aspect']:.3f}  theta_par {m['theta_par']:6.2f}  theta_perp "
-              f"{m['theta_perp']:6.2f}  local angle {ca['min']:.1f}..{ca['max']:.1f}  steps {solver.steps}"
-              f"{'' if solver.converged else '  NOT converged: ' + solver.message}", flush=True)
+        for angle, where in start_set():
+            key = (L, angle, where, grid)
+            if key not in done:
+                done[key] = relax_start(L, angle, where, grid)
+                if cache is not None:
+                    with cache.open("a") as f:
+                        f.write(json.dumps(done[key]) + "\n")
+            r = done[key]
+            rows.append(r)
+            print(f"L = {L:5.3f} start {angle:5.2f} {where:6}: E - E_W {r['energy_gap']:+.5f}  theta_cap "
+                  f"{r['theta_cap']:6.2f}  theta_par {r['theta_par']:6.2f}  theta_perp {r['theta_perp']:6.2f}  "
+                  f"aspect {r['aspect']:.3f}  steps {r['steps']}{'' if r['converged'] else '  NOT converged'}",
+                  flush=True)
     return rows
+
+
+def summary(rows: list[dict]) -> list[dict]:
+    """Per wavelength: the lowest-energy converged state and the spread over the converged starts."""
+    out = []
+    for L in sorted({r["wavelength"] for r in rows}, reverse=True):
+        mine = [r for r in rows if r["wavelength"] == L]
+        conv = [r for r in mine if r["converged"]]
+        if not conv:
+            out.append({"wavelength": L, "converged": 0, "starts": len(mine)})
+            continue
+        low = min(conv, key=lambda r: r["energy"])
+        out.append({"wavelength": L, "converged": len(conv), "starts": len(mine), "lowest": low,
+                    "theta_cap_range": (min(r["theta_cap"] for r in conv), max(r["theta_cap"] for r in conv)),
+                    "energy_range": (min(r["energy_gap"] for r in conv), max(r["energy_gap"] for r in conv))})
+    return out
+
+
+def markdown_table(summ: list[dict]) -> str:
+    lines = ["| L | E_min - E_W | (E_min - E_W) / L | theta_cap of the lowest (deg) | theta_cap over starts (deg) "
+             "| theta_par / theta_perp of the lowest (deg) | aspect | converged |",
+             "|---|---|---|---|---|---|---|---|"]
+    for s in summ:
+        if "lowest" not in s:
+            lines.append(f"| {s['wavelength']:g} | - | - | - | - | - | - | 0 / {s['starts']} |")
+            continue
+        low, (a0, a1) = s["lowest"], s["theta_cap_range"]
+        lines.append(f"| {s['wavelength']:g} | {low['energy_gap']:+.4f} | {low['energy_gap'] / s['wavelength']:+.3f} "
+                     f"| {low['theta_cap']:.2f} | {a0:.2f} - {a1:.2f} | {low['theta_par']:.1f} / "
+                     f"{low['theta_perp']:.1f} | {low['aspect']:.2f} | {s['converged']} / {s['starts']} |")
+    return "\n".join(lines)
 
 
 def plot(rows: list[dict], out: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    L = np.array([r["wavelength"] for r in rows])
-    conv = np.array([r["converged"] for r in rows])
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(8.4, 3.4), dpi=90)
-    for key, label, mark in (("theta_par", r"$\theta_\parallel$ (along the grooves)", "o"),
-                             ("theta_perp", r"$\theta_\perp$ (across)", "s")):
-        y = np.array([r[key] for r in rows])
-        ax.plot(L, y, "-", color="0.6", lw=0.8)
-        ax.plot(L[conv], y[conv], mark, label=label)
-        ax.plot(L[~conv], y[~conv], mark, mfc="none", color="k")
-    ax.axhline(YOUNG, ls=":", color="k", label=r"$\theta_Y$")
-    ax.axhline(wenzel_angle(), ls="--", color="C3", label=r"Wenzel $\theta_W$")
-    ax.set_xlabel("groove wavelength L (flat base radius 1)")
-    ax.set_ylabel("apparent angle (deg)")
-    ax.invert_xaxis()
+    summ = [s for s in summary(rows) if "lowest" in s]
+    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(11.5, 3.5), dpi=90)
+    for r in rows:
+        style = dict(color="0.55", ms=4, mfc="0.55" if r["converged"] else "none")
+        ax.plot(r["wavelength"], r["energy_gap"], "o", **style)
+        bx.plot(r["wavelength"], r["theta_cap"], "o", **style)
+        cx.plot(r["wavelength"], r["aspect"], "o", **style)
+    L = np.array([s["wavelength"] for s in summ])
+    gap = np.array([s["lowest"]["energy_gap"] for s in summ])
+    slope = float(L @ gap / (L @ L))
+    t = np.linspace(0, L.max() * 1.05, 2)
+    ax.plot(L, gap, "o", color="C0", label="lowest state")
+    ax.plot(t, slope * t, "--", color="C0", lw=0.8, label=f"{slope:+.3f} L")
+    ax.axhline(0.0, color="C3", ls="--", label=r"Wenzel cap $E_W$")
+    ax.axhline(cap_energy(YOUNG, r=roughness(SLOPE)) - wenzel_energy(), color="k", ls=":",
+               label=r"$\theta_Y$ cap, homogenised")
+    ax.set_ylabel(r"energy $-\ E_W$")
+    bx.plot(L, [s["lowest"]["theta_cap"] for s in summ], "o", color="C0", label=r"$\theta_{cap}$ of the lowest")
+    bx.plot(L, [s["lowest"]["theta_par"] for s in summ], "^", color="C2", label=r"$\theta_\parallel$ of the lowest")
+    bx.axhline(YOUNG, ls=":", color="k", label=r"$\theta_Y$")
+    bx.axhline(wenzel_angle(), ls="--", color="C3", label=r"Wenzel $\theta_W$")
+    bx.set_ylabel("apparent angle (deg)")
+    cx.plot(L, [s["lowest"]["aspect"] for s in summ], "o", color="C0")
+    cx.axhline(1.0, ls=":", color="k")
+    cx.set_ylabel("length along / width across")
+    for a in (ax, bx, cx):
+        a.set_xlabel("groove wavelength L (flat base radius 1)")
+        a.set_xlim(0, L.max() * 1.08)
+        a.invert_xaxis()
     ax.legend(fontsize=7)
-    aspect = np.array([r["aspect"] for r in rows])
-    bx.plot(L, aspect, "-", color="0.6", lw=0.8)
-    bx.plot(L[conv], aspect[conv], "o")
-    bx.plot(L[~conv], aspect[~conv], "o", mfc="none", color="k")
-    bx.axhline(1.0, ls=":", color="k")
-    bx.set_xlabel("groove wavelength L")
-    bx.set_ylabel("length along / width across")
-    bx.invert_xaxis()
-    fig.suptitle(f"60 deg drop on grooves of max slope 45 deg (r = {roughness(SLOPE):.3f}); "
-                 "open: not converged", fontsize=9)
+    bx.legend(fontsize=7)
+    fig.suptitle(f"{YOUNG:g} deg drop on grooves of max slope 45 deg (r = {roughness(SLOPE):.3f}), six starts "
+                 "per wavelength (grey; open: not converged), blue: the lowest energy", fontsize=9)
     fig.tight_layout()
     fig.savefig(out)
 
@@ -137,10 +252,14 @@ def plot(rows: list[dict], out: Path) -> None:
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("grooves_wenzel.png"))
-    ap.add_argument("--grid", type=int, default=48)
+    ap.add_argument("--grid", type=int, default=64)
+    ap.add_argument("--cache", type=Path, default=None, help="JSON lines of finished relaxations (read, appended)")
     args = ap.parse_args(argv)
-    print(f"Wenzel: r = {roughness(SLOPE):.5f}, theta_W = {wenzel_angle():.2f} deg (theta_Y = {YOUNG:g})")
-    plot(study(grid=args.grid), args.out)
+    print(f"Wenzel: r = {roughness(SLOPE):.5f}, theta_W = {wenzel_angle():.2f} deg (theta_Y = {YOUNG:g}), "
+          f"E_W = {wenzel_energy():.5f}")
+    rows = study(grid=args.grid, cache=args.cache)
+    print(markdown_table(summary(rows)))
+    plot(rows, args.out)
     print(f"wrote {args.out}")
     return 0
 

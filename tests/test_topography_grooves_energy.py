@@ -1,0 +1,119 @@
+"""The drop on grooves tends to Wenzel's state as the wavelength shrinks (examples/grooves_wenzel.py's
+set-up: theta_Y = 60, V = 1, grooves s = A cos(2 pi x / L) of max slope 1, 48 x 48).
+
+Wenzel's global minimum, homogenised: the cap of angle theta_W (cos theta_W = r cos theta_Y, r by
+quadrature in tests/references/wenzel.py) of energy E_W = A_lv - r cos(theta_Y) A_base, written here
+from the cap formulas. At a finite wavelength the relaxed drop rests on crests and stores liquid in
+the troughs under it, so its energy lies BELOW E_W by an amount proportional to L (the amplitude
+is L / 2 pi at fixed slope): measured on 64 x 64 over six starts, (E_min - E_W) / L = -0.29 ... -0.30
+at L = 0.7 and 0.35 (docs/substrates.md). Here two starts per wavelength (the Wenzel cap and the
+theta_Y + 10 cap, in a trough) at L = 0.7 and 0.35:
+
+- the lowest energy lies below E_W, its gap halves with L (ratio < 0.65; linear: 0.5), and the
+  straight line through the two points meets L = 0 within 0.03 of E_W (the unroughened
+  theta_Y cap lies 0.36 above it: the drop wets r times its base);
+- the apparent angle of the lowest state (the cap of its volume above the mean plane over a disk
+  of its plan base area) is nearer theta_W at the shorter wavelength, within 2 deg of it there
+  (theta_Y lies 7.4 deg away).
+The measures themselves are checked: the volume above the mean plane (Green's theorem on the line)
+against a triangulation of the world surface, the cap angle against the cap formulas.
+"""
+from __future__ import annotations
+
+import importlib.util
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from references.wenzel import roughness_grooves, wenzel_angle_deg
+
+ROOT = Path(__file__).resolve().parents[1]
+GRID = 48
+
+
+def _example():
+    spec = importlib.util.spec_from_file_location("grooves_wenzel", ROOT / "examples" / "grooves_wenzel.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+EX = _example()
+R_W = roughness_grooves(EX.SLOPE / (2 * np.pi), 1.0)
+THETA_W = wenzel_angle_deg(EX.YOUNG, R_W)
+
+
+def cap(theta_deg: float, volume: float) -> tuple[float, float]:
+    """(liquid area, base area) of the spherical cap of `volume` at contact angle theta."""
+    c = np.cos(np.radians(theta_deg))
+    R = (3 * volume / (np.pi * (2 - 3 * c + c ** 3))) ** (1 / 3)
+    return 2 * np.pi * R * R * (1 - c), np.pi * R * R * (1 - c * c)
+
+
+def homogenised_energy(theta_deg: float, r: float) -> float:
+    a_lv, base = cap(theta_deg, EX.VOLUME)
+    return a_lv - r * np.cos(np.radians(EX.YOUNG)) * base
+
+
+E_W = homogenised_energy(THETA_W, R_W)
+
+
+@lru_cache(maxsize=None)
+def _lowest(wavelength: float) -> dict:
+    rows = [EX.relax_start(wavelength, angle, "trough", GRID) for angle in (THETA_W, EX.YOUNG + 10.0)]
+    for row in rows:
+        print(wavelength, {k: row[k] for k in ("start_angle", "converged", "energy_gap", "theta_cap", "aspect")})
+    conv = [row for row in rows if row["converged"]]
+    assert conv, rows[0]["message"]
+    return min(conv, key=lambda row: row["energy"])
+
+
+def test_wenzel_energy_is_the_minimum_of_the_homogenised_caps():
+    thetas = np.linspace(30.0, 80.0, 501)
+    energies = [homogenised_energy(t, R_W) for t in thetas]
+    assert thetas[int(np.argmin(energies))] == pytest.approx(THETA_W, abs=0.1)
+    assert EX.wenzel_energy() == pytest.approx(E_W, rel=1e-9)
+
+
+def test_cap_angle_inverts_the_cap_formulas():
+    for theta in (20.0, THETA_W, 90.0, 140.0):
+        _, base = cap(theta, 0.7)
+        assert EX.cap_angle(0.7, base) == pytest.approx(theta, abs=1e-9)
+
+
+def test_lowest_energy_tends_to_wenzels_linearly_in_the_wavelength():
+    long, short = _lowest(0.7), _lowest(0.35)
+    g_long, g_short = long["energy_gap"], short["energy_gap"]
+    assert g_long == pytest.approx(long["energy"] - E_W, abs=1e-12)
+    assert g_long < g_short < 0.0
+    assert g_short / g_long < 0.65
+    e0 = (0.7 * short["energy"] - 0.35 * long["energy"]) / (0.7 - 0.35)
+    print(f"gaps {g_long:+.5f} {g_short:+.5f}, extrapolated to L = 0: {e0:.5f} (E_W {E_W:.5f})")
+    assert abs(e0 - E_W) < 0.03
+    assert homogenised_energy(EX.YOUNG, 1.0) - E_W > 0.3
+
+
+def test_apparent_angle_of_the_lowest_state_tends_to_wenzels():
+    long, short = _lowest(0.7), _lowest(0.35)
+    print(f"theta_cap {long['theta_cap']:.2f} -> {short['theta_cap']:.2f} (theta_W {THETA_W:.2f})")
+    assert abs(short["theta_cap"] - THETA_W) < abs(long["theta_cap"] - THETA_W)
+    assert abs(short["theta_cap"] - THETA_W) < 2.0
+
+
+def test_volume_above_the_mean_plane_against_a_triangulation():
+    from engine.droplet.frame import to_world
+    solver, sub = EX.relax_on_grooves(0.7, 24, max_steps=60)    # any drop crossing several grooves
+    b = EX.base_measures(solver.state, sub.topography)
+    surf = solver.state.surface
+    U, V = np.meshgrid(np.linspace(*surf.domain_u, 401), np.linspace(*surf.domain_v, 801), indexing="ij")
+    W = to_world(surf.evaluate(U.ravel(), V.ravel()).reshape(U.shape + (3,)), sub.topography)
+
+    def prism(a, b, c):     # signed volume between the world triangle and z = 0
+        return np.sum(np.cross(b - a, c - a)[..., 2] * (a[..., 2] + b[..., 2] + c[..., 2]) / 6)
+
+    p00, p10, p11, p01 = W[:-1, :-1], W[1:, :-1], W[1:, 1:], W[:-1, 1:]
+    volume = prism(p00, p10, p11) + prism(p00, p11, p01)
+    assert abs(b["mean_volume"] - 1.0) > 1e-3       # the correction is really there
+    assert b["mean_volume"] == pytest.approx(volume, abs=1e-4)
