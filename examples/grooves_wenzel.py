@@ -1,22 +1,27 @@
-"""A drop on sinusoidal grooves: elongation along them and the apparent angles against Wenzel's.
+"""A drop on sinusoidal grooves against Wenzel's state as the wavelength shrinks.
 
-    python examples/grooves_wenzel.py --out docs/images/grooves_wenzel.png
+    python examples/grooves_wenzel.py --out docs/images/grooves_wenzel.png [--cache rows.jsonl]
 
 Grooves s = A cos(2 pi x / L) of fixed steepness (max slope 2 pi A / L = 1, 45 degrees; Wenzel's
 roughness r = 1.216), Young angle 60 deg, V = 1 (a flat 60 deg cap of base radius 1), free line,
-no gravity, the drop started as the flat 60 deg cap centred in a trough. For each wavelength L the
-relaxed drop's
+no gravity. Wenzel's state is the homogenised global minimum: the cap at cos(theta_W) = r cos(theta_Y)
+of energy E_W = A_lv - r cos(theta_Y) A_base (mean plane z = 0, same volume). A relaxed drop is a
+local minimum (its line pins across the grooves), so each wavelength is relaxed from six starts
+(flat caps at theta_W - 10, theta_W, theta_Y + 10, centred in a trough and on a crest) and the
+lowest-energy converged state stands for the global minimum; the spread over the starts is the
+pinning band. For each state:
 
+- energy - E_W;
+- theta_cap: the angle of the spherical cap of the drop's volume above the mean plane over a disk of
+  its plan base area (the area inside the contact line);
 - aspect ratio: length along the grooves over width across them, from the contact line (plan view);
 - apparent angles seen from the side, as a goniometer's circle fit reads them: a circle fitted
   (least squares, Kasa) to the world profile of the meridian along the grooves (theta_par: looking
   across them) and across them (theta_perp), above 20 % of the apex height, cut by the grooves'
   mean plane z = 0. On a flat substrate this returns the Young angle to 1e-4 degrees.
 
-Wenzel's cos(theta_W) = r cos(theta_Y) is the global minimum's angle as L / drop size -> 0; the
-relaxed drop is a local minimum: pinned across the grooves (theta_perp stays above theta_Y), free
-along them (theta_par moves towards theta_W). Needs the engine (run from the repository) and
-matplotlib.
+Prints the rows and a markdown table (docs/substrates.md) and draws the figure. Needs the engine
+(run from the repository) and matplotlib.
 """
 from __future__ import annotations
 
@@ -31,7 +36,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 YOUNG, SLOPE, VOLUME = 60.0, 1.0, 1.0
-WAVELENGTHS = (1.0, 0.7, 0.5, 0.35, 0.25)
+# (wavelength, grid): the contact line needs ~3 control points per wavelength, the shortest a finer grid
+CASES = ((1.0, 96), (0.7, 96), (0.5, 96), (0.35, 96), (0.25, 96), (0.18, 128))
 
 
 def roughness(slope: float) -> float:
@@ -151,8 +157,9 @@ def relax_start(wavelength: float, angle: float, where: str, grid: int) -> dict:
             "local_min": d.contact_angle_deg["min"], "local_max": d.contact_angle_deg["max"]}
 
 
-def study(wavelengths=WAVELENGTHS, grid: int = 64, cache: Path | None = None) -> list[dict]:
-    """Every start at every wavelength; rows already in `cache` (JSON lines) are read, not redone."""
+def study(cases=CASES, cache: Path | None = None) -> list[dict]:
+    """Every start at every (wavelength, grid) case; rows already in `cache` (JSON lines) are read,
+    not redone."""
     import json
     done = {}
     if cache is not None and cache.exists():
@@ -160,7 +167,7 @@ def study(wavelengths=WAVELENGTHS, grid: int = 64, cache: Path | None = None) ->
             row = json.loads(line)
             done[(row["wavelength"], row["start_angle"], row["start"], row["grid"])] = row
     rows = []
-    for L in wavelengths:
+    for L, grid in cases:
         for angle, where in start_set():
             key = (L, angle, where, grid)
             if key not in done:
@@ -170,10 +177,11 @@ def study(wavelengths=WAVELENGTHS, grid: int = 64, cache: Path | None = None) ->
                         f.write(json.dumps(done[key]) + "\n")
             r = done[key]
             rows.append(r)
-            print(f"L = {L:5.3f} start {angle:5.2f} {where:6}: E - E_W {r['energy_gap']:+.5f}  theta_cap "
-                  f"{r['theta_cap']:6.2f}  theta_par {r['theta_par']:6.2f}  theta_perp {r['theta_perp']:6.2f}  "
-                  f"aspect {r['aspect']:.3f}  steps {r['steps']}{'' if r['converged'] else '  NOT converged'}",
-                  flush=True)
+            print(f"L = {L:5.3f} ({grid} x {grid}) start {angle:5.2f} {where:6}: "
+                  f"E - E_W {r['energy_gap']:+.5f}"
+                  f"  theta_cap {r['theta_cap']:6.2f}  theta_par {r['theta_par']:6.2f}  theta_perp "
+                  f"{r['theta_perp']:6.2f}  aspect {r['aspect']:.3f}  steps {r['steps']}"
+                  f"{'' if r['converged'] else '  NOT converged'}", flush=True)
     return rows
 
 
@@ -183,26 +191,27 @@ def summary(rows: list[dict]) -> list[dict]:
     for L in sorted({r["wavelength"] for r in rows}, reverse=True):
         mine = [r for r in rows if r["wavelength"] == L]
         conv = [r for r in mine if r["converged"]]
-        if not conv:
-            out.append({"wavelength": L, "converged": 0, "starts": len(mine)})
-            continue
-        low = min(conv, key=lambda r: r["energy"])
-        out.append({"wavelength": L, "converged": len(conv), "starts": len(mine), "lowest": low,
-                    "theta_cap_range": (min(r["theta_cap"] for r in conv), max(r["theta_cap"] for r in conv)),
-                    "energy_range": (min(r["energy_gap"] for r in conv), max(r["energy_gap"] for r in conv))})
+        case = {"wavelength": L, "grid": mine[0]["grid"], "converged": len(conv), "starts": len(mine)}
+        if conv:
+            angles = [r["theta_cap"] for r in conv]
+            case["lowest"] = min(conv, key=lambda r: r["energy"])
+            case["theta_cap_range"] = (min(angles), max(angles))
+        out.append(case)
     return out
 
 
 def markdown_table(summ: list[dict]) -> str:
-    lines = ["| L | E_min - E_W | (E_min - E_W) / L | theta_cap of the lowest (deg) | theta_cap over starts (deg) "
-             "| theta_par / theta_perp of the lowest (deg) | aspect | converged |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = ["| L | grid | E_min - E_W | (E_min - E_W) / L | theta_cap of the lowest (deg) "
+             "| theta_cap over starts (deg) | theta_par / theta_perp of the lowest (deg) | aspect "
+             "| converged |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for s in summ:
         if "lowest" not in s:
-            lines.append(f"| {s['wavelength']:g} | - | - | - | - | - | - | 0 / {s['starts']} |")
+            lines.append(f"| {s['wavelength']:g} | {s['grid']} | - | - | - | - | - | - | 0 / {s['starts']} |")
             continue
         low, (a0, a1) = s["lowest"], s["theta_cap_range"]
-        lines.append(f"| {s['wavelength']:g} | {low['energy_gap']:+.4f} | {low['energy_gap'] / s['wavelength']:+.3f} "
+        gap = low["energy_gap"]
+        lines.append(f"| {s['wavelength']:g} | {s['grid']} | {gap:+.4f} | {gap / s['wavelength']:+.3f} "
                      f"| {low['theta_cap']:.2f} | {a0:.2f} - {a1:.2f} | {low['theta_par']:.1f} / "
                      f"{low['theta_perp']:.1f} | {low['aspect']:.2f} | {s['converged']} / {s['starts']} |")
     return "\n".join(lines)
@@ -229,13 +238,17 @@ def plot(rows: list[dict], out: Path) -> None:
     ax.axhline(cap_energy(YOUNG, r=roughness(SLOPE)) - wenzel_energy(), color="k", ls=":",
                label=r"$\theta_Y$ cap, homogenised")
     ax.set_ylabel(r"energy $-\ E_W$")
-    bx.plot(L, [s["lowest"]["theta_cap"] for s in summ], "o", color="C0", label=r"$\theta_{cap}$ of the lowest")
-    bx.plot(L, [s["lowest"]["theta_par"] for s in summ], "^", color="C2", label=r"$\theta_\parallel$ of the lowest")
+    low = [s["lowest"] for s in summ]
+    bx.plot(L, [r["theta_cap"] for r in low], "o", color="C0", label=r"$\theta_{cap}$ of the lowest")
+    bx.plot(L, [r["theta_par"] for r in low], "^", color="C2", label=r"$\theta_\parallel$ of the lowest")
     bx.axhline(YOUNG, ls=":", color="k", label=r"$\theta_Y$")
     bx.axhline(wenzel_angle(), ls="--", color="C3", label=r"Wenzel $\theta_W$")
     bx.set_ylabel("apparent angle (deg)")
     cx.plot(L, [s["lowest"]["aspect"] for s in summ], "o", color="C0")
     cx.axhline(1.0, ls=":", color="k")
+    cx.set_yscale("log")
+    cx.set_yticks([0.8, 1.0, 1.5, 2.0, 3.0], ["0.8", "1", "1.5", "2", "3"])
+    cx.minorticks_off()
     cx.set_ylabel("length along / width across")
     for a in (ax, bx, cx):
         a.set_xlabel("groove wavelength L (flat base radius 1)")
@@ -243,8 +256,9 @@ def plot(rows: list[dict], out: Path) -> None:
         a.invert_xaxis()
     ax.legend(fontsize=7)
     bx.legend(fontsize=7)
-    fig.suptitle(f"{YOUNG:g} deg drop on grooves of max slope 45 deg (r = {roughness(SLOPE):.3f}), six starts "
-                 "per wavelength (grey; open: not converged), blue: the lowest energy", fontsize=9)
+    fig.suptitle(f"{YOUNG:g} deg drop on grooves of max slope 45 deg (r = {roughness(SLOPE):.3f}), "
+                 "six starts per wavelength (grey; open: not converged), blue: the lowest energy; grids "
+                 + ", ".join(f"{s['grid']}" for s in summ), fontsize=9)
     fig.tight_layout()
     fig.savefig(out)
 
@@ -252,12 +266,18 @@ def plot(rows: list[dict], out: Path) -> None:
 def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("grooves_wenzel.png"))
-    ap.add_argument("--grid", type=int, default=64)
-    ap.add_argument("--cache", type=Path, default=None, help="JSON lines of finished relaxations (read, appended)")
+    ap.add_argument("--cases", default=",".join(f"{L:g}:{g}" for L, g in CASES),
+                    help="wavelength:grid pairs, comma separated (default %(default)s)")
+    ap.add_argument("--cache", type=Path, default=None,
+                    help="JSON lines of finished relaxations (read, appended)")
     args = ap.parse_args(argv)
     print(f"Wenzel: r = {roughness(SLOPE):.5f}, theta_W = {wenzel_angle():.2f} deg (theta_Y = {YOUNG:g}), "
           f"E_W = {wenzel_energy():.5f}")
-    rows = study(grid=args.grid, cache=args.cache)
+    try:
+        cases = [(float(c.split(":")[0]), int(c.split(":")[1])) for c in args.cases.split(",")]
+    except (ValueError, IndexError):
+        ap.error(f"--cases must be wavelength:grid pairs like 0.5:96,0.35:96, got {args.cases!r}")
+    rows = study(cases, cache=args.cache)
     print(markdown_table(summary(rows)))
     plot(rows, args.out)
     print(f"wrote {args.out}")

@@ -3,13 +3,14 @@ set-up: theta_Y = 60, V = 1, grooves s = A cos(2 pi x / L) of max slope 1, 48 x 
 
 Wenzel's global minimum, homogenised: the cap of angle theta_W (cos theta_W = r cos theta_Y, r by
 quadrature in tests/references/wenzel.py) of energy E_W = A_lv - r cos(theta_Y) A_base, written here
-from the cap formulas. At a finite wavelength the relaxed drop rests on crests and stores liquid in
-the troughs under it, so its energy lies BELOW E_W by an amount proportional to L (the amplitude
-is L / 2 pi at fixed slope): measured on 64 x 64 over six starts, (E_min - E_W) / L = -0.29 ... -0.30
-at L = 0.7 and 0.35 (docs/substrates.md). Here two starts per wavelength (the Wenzel cap and the
-theta_Y + 10 cap, in a trough) at L = 0.7 and 0.35:
+from the cap formulas. At a finite wavelength the line picks where it sits within a period (the
+strip of substrate next to it is not wetted at the average ratio r), so the lowest energy lies BELOW
+E_W by about 0.25 ... 0.37 times L (six starts, 96 x 96 and 128 x 128, L = 0.7 ... 0.18, in
+docs/substrates.md). Here two starts per wavelength (the Wenzel cap and the theta_Y + 10 cap, in a
+trough) at L = 0.7 and 0.35, measured: gaps -0.2013 and -0.0936, extrapolated to L = 0 0.014 above
+E_W, theta_cap 48.4 and 53.9 deg (theta_W 52.55):
 
-- the lowest energy lies below E_W, its gap halves with L (ratio < 0.65; linear: 0.5), and the
+- the lowest energy lies below E_W, its gap about halves with L (ratio < 0.65; linear: 0.5), and the
   straight line through the two points meets L = 0 within 0.03 of E_W (the unroughened
   theta_Y cap lies 0.36 above it: the drop wets r times its base);
 - the apparent angle of the lowest state (the cap of its volume above the mean plane over a disk
@@ -62,9 +63,9 @@ E_W = homogenised_energy(THETA_W, R_W)
 
 @lru_cache(maxsize=None)
 def _lowest(wavelength: float) -> dict:
-    rows = [EX.relax_start(wavelength, angle, "trough", GRID) for angle in (THETA_W, EX.YOUNG + 10.0)]
+    rows = [EX.relax_start(wavelength, a, "trough", GRID) for a in (THETA_W, EX.YOUNG + 10.0)]
     for row in rows:
-        print(wavelength, {k: row[k] for k in ("start_angle", "converged", "energy_gap", "theta_cap", "aspect")})
+        print(wavelength, {k: row[k] for k in ("start_angle", "converged", "energy_gap", "theta_cap")})
     conv = [row for row in rows if row["converged"]]
     assert conv, rows[0]["message"]
     return min(conv, key=lambda row: row["energy"])
