@@ -144,9 +144,8 @@ def start_set(young: float = YOUNG, slope: float = SLOPE) -> list[tuple[float, s
 
 def relax_start(wavelength: float, angle: float, where: str, grid: int) -> dict:
     """One relaxation of the multi-start study and its measures (see the module)."""
-    solver, sub = relax_on_grooves(wavelength, grid, start_angle=angle,
-                                   center_x=wavelength / 2 if where == "trough" else 0.0, max_steps=1500)
     center = 0.5 * wavelength if where == "trough" else 0.0
+    solver, sub = relax_on_grooves(wavelength, grid, start_angle=angle, center_x=center, max_steps=1500)
     m = apparent_angles(solver.state, sub.topography, center)
     b = base_measures(solver.state, sub.topography)
     d = solver.diagnostics
