@@ -19,12 +19,18 @@ def has_bake(obj) -> bool:
 
 
 def clear(obj) -> None:
-    """Remove the shape keys and their animation (the mesh keeps its current vertices)."""
+    """Remove the shape keys and their animation (the mesh keeps its current vertices). The bake's
+    action goes too once nothing else uses it: every re-bake (and Esc putting a bake back) would
+    otherwise leave an orphan behind and name its own "<name>Action.001", ".002", ..."""
+    import bpy
     keys = obj.data.shape_keys
     if keys is None:
         return
     if keys.animation_data is not None:
+        action = keys.animation_data.action
         keys.animation_data_clear()
+        if action is not None and action.users == 0:
+            bpy.data.actions.remove(action)
     obj.shape_key_clear()
 
 
