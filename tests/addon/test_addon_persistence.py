@@ -1,5 +1,6 @@
-"""Save, reopen, relax further; undo's effect on the cache (undo itself needs a window, so the
-real Ctrl+Z is exercised in the Xvfb test; here the same property rollback is applied directly)."""
+"""Save, reopen, relax further; undo's effect on the cache (here the property rollback an undo
+does is applied directly; test_addon_undo.py runs bpy.ops.ed.undo itself, and the Xvfb test
+presses Ctrl+Z)."""
 from __future__ import annotations
 
 import json
