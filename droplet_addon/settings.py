@@ -48,8 +48,11 @@ def solver_options(obj) -> dict:
 
 
 def with_settings(obj, drop):
-    """``drop`` with the physics the object's settings ask for."""
-    return drop.with_physics(**physics_changes(obj))
+    """``drop`` with the physics the object's settings ask for (InputError if it does not fit on
+    the substrate picked for it)."""
+    out = drop.with_physics(**physics_changes(obj))
+    substrate_link.check_fits(obj, out)
+    return out
 
 
 def make_solver(obj, drop):

@@ -5,7 +5,8 @@ every relaxation, step, bake or protocol: ``{"substrate": Substrate}`` built by 
 the picked Substrate object's specification (the droplet's Young angle and, with hysteresis on,
 its advancing and receding angles fill in what the specification leaves out; the file's own
 keys win), a uniform substrate with hysteresis when none is picked, or ``{"substrate": None}``.
-The picked object's topography comes with it. ``placed_on`` puts a droplet on a Substrate
+The picked object's topography comes with it; ``check_fits`` refuses a run whose drop stands
+where that topography is not defined. ``placed_on`` puts a droplet on a Substrate
 object's topography (when one is given to it, or with Place on Substrate).
 """
 from __future__ import annotations
@@ -53,6 +54,24 @@ def physics_changes(obj) -> dict:
 def topography_of(drop):
     """The topography the droplet's stored physics sits on (None: flat, or no substrate)."""
     return getattr(getattr(drop.physics, "substrate", None), "topography", None)
+
+
+def check_fits(obj, drop) -> None:
+    """InputError if droplet ``drop`` (``obj``'s state with the physics a run gives it) stands where
+    its substrate's topography is not defined, checked by the engine's ``check_domain`` on its data
+    points (plan x, y). A pick in the Physics panel does not place the drop, so a bead smaller than
+    the drop would otherwise reach the solver and fail on non-finite numbers."""
+    topography = topography_of(drop)
+    if topography is None:
+        return
+    points = drop.points
+    try:
+        topography.check_domain(points[..., 0], points[..., 1], "the drop")
+    except ValueError as exc:
+        sub = obj.droplet_wetting.substrate
+        where = repr(sub.name) if sub is not None else "its substrate"
+        raise InputError(f"Droplet {obj.name!r} does not fit on {where} where it stands ({exc}); Place on "
+                         f"Substrate sets it on there, or pick another substrate") from None
 
 
 def placed_on(obj, sub, always: bool = False):

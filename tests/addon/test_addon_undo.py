@@ -279,6 +279,30 @@ def test_a_refused_place_on_substrate_changes_nothing_and_pushes_no_undo_step(bp
     assert_same(start, record(bpy))
 
 
+def test_a_picked_substrate_the_drop_does_not_fit_on_is_refused_in_one_line_and_changes_nothing(bpy):
+    """Picking does not place: a bead of radius 0.2 under a drop of base radius 1.5 leaves the drop
+    where it stands, reaching beyond the bead's rim; every run is refused with one line naming the
+    drop and the substrate (the solver would fail on non-finite numbers), and nothing changes."""
+    drop = create(bpy, grid=12, base_radius=1.5, size_by="ANGLE", contact_angle=math.radians(120.0))
+    assert bpy.ops.droplet.substrate_add(preset="DISK", radius=0.5, size=2.0, resolution=32) == {"FINISHED"}
+    sub = drop.droplet_wetting.substrate
+    drop.droplet_wetting.substrate = None
+    sub.droplet_substrate.topography, sub.droplet_substrate.sphere_radius = "SPHERE", 0.2
+    drop.droplet_wetting.substrate = sub
+    before = record(bpy)
+    message = (r"Droplet 'Droplet' does not fit on 'Substrate Disk' where it stands \(the drop reaches r = "
+               r"[0-9.]+ from the sphere's axis, beyond its radius 0.2 .*\); Place on Substrate")
+    for op, kwargs in ((bpy.ops.droplet.step, {}), (bpy.ops.droplet.relax, {}), (bpy.ops.droplet.bake, {}),
+                       (bpy.ops.droplet.protocol, {"volumes": "18,20"})):
+        with pytest.raises(RuntimeError, match=message):
+            op(**kwargs)
+        assert_same(before, record(bpy))
+    # a bead it fits on is taken as it stands (the next run starts from its heights above it)
+    sub.droplet_substrate.sphere_radius = 5.0
+    assert bpy.ops.droplet.step() == {"FINISHED"}
+    assert topography_of(drop) == {"kind": "sphere", "radius": 5.0}
+
+
 def inclined_droplet(bpy):
     drop = create(bpy, grid=12, base_radius=1.0, size_by="ANGLE", contact_angle=math.radians(80.0))
     drop.droplet.gravity, drop.droplet.contact_line = 1.5, "FREE"
