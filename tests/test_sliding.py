@@ -115,6 +115,26 @@ def test_pinned_states_balance_gravity_along_the_slope(tilting_90_70):
         assert line_force(state, st["tilt_deg"]) == pytest.approx(weight, rel=0.03, abs=2e-3)
 
 
+def test_each_state_records_the_share_of_its_weight_its_angles_carry(tilting_90_70):
+    """The states' ``line_share`` is Newton's law along the slope as the engine measures it: the
+    line's pull over G V sin(tilt), against the line force written here (1e-3)."""
+    for st, state in zip(tilting_90_70.states, tilting_90_70.droplets):
+        if st["tilt_deg"] > 0:
+            weight = 1.5 * math.sin(math.radians(st["tilt_deg"]))
+            assert st["line_share"] == pytest.approx(line_force(state, st["tilt_deg"]) / weight, abs=1e-3)
+
+
+def test_the_critical_tilt_lies_below_furmidge_bound(tilting_90_70):
+    """No line of width w holds more than w (cos theta_R - cos theta_A) (every angle at its limit):
+    the reported bound is arcsin of that over G V (w the last pinned state's width, closed form here),
+    and the critical tilt lies below it."""
+    s = tilting_90_70.sliding
+    w = s["state_before"]["width"]
+    bound = math.degrees(math.asin(w * (math.cos(math.radians(70)) - math.cos(math.radians(90))) / 1.5))
+    assert s["furmidge_bound_deg"] == pytest.approx(bound, rel=2e-3)
+    assert s["bracket"][0] <= s["furmidge_bound_deg"]
+
+
 def test_angles_rise_and_fall_within_the_limits_then_the_drop_slides(tilting_90_70):
     proto = tilting_90_70
     sweep = [st for st in proto.states if st["phase"] == "sweep"]

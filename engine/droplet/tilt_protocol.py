@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from .incline import incline_summary, plate_coordinates
+from .incline import incline_summary, plate_coordinates, retention_capacity
 from .model import Droplet
 from .plate_rotation import check_tilt, is_plane, rotate_with_plate, with_tilt
 from .protocol import Protocol, contact_line
@@ -99,6 +99,8 @@ class TiltProtocol(Protocol):
         self.droplets.append(self.state)
         record.update(incline_summary(self.state, self.solver.plane))
         record["phase"] = phase
+        if self.solver.hysteretic:
+            record["line_share"] = self.solver.line_share()
         return record
 
     def _trial(self) -> dict:
@@ -108,6 +110,7 @@ class TiltProtocol(Protocol):
         if s.hysteretic:
             trial["beyond"], trial["beyond_galerkin"] = s.beyond_limits(), s.beyond_limits_galerkin()
             trial["yl"] = s.diagnostics.young_laplace["rms"]
+            trial["line_share"] = s.line_share()
         self.trials.append(trial)
         return trial
 
@@ -147,6 +150,19 @@ class TiltProtocol(Protocol):
             self._bracket[1], self._hi_from = self._tilt, self._from
         self._bisect()
 
+    def _furmidge_bound(self) -> float | None:
+        """The tilt above which the last pinned state's line could not hold the drop even with every
+        angle at its limit (``incline.retention_capacity``: sin(tilt) = capacity / (G V)), degrees;
+        None without a pinned state, hysteresis or gravity."""
+        if self._pinned is None or not self.solver.hysteretic:
+            return None
+        state = self._pinned[1]
+        ph = state.physics
+        if ph.gravity <= 0:
+            return None
+        capacity = retention_capacity(state, ph.substrate.topography)
+        return float(np.degrees(np.arcsin(np.clip(capacity / (ph.gravity * ph.volume), 0.0, 1.0))))
+
     def _next_sweep_tilt(self) -> None:
         """Relax at the next sweep tilt above the last pinned one, or end: the drop held throughout."""
         tilt = self._pinned[0]
@@ -175,7 +191,7 @@ class TiltProtocol(Protocol):
             lo = 0.0 if lo is None else lo
             self.sliding = {"critical_tilt_deg": 0.5 * (lo + hi), "bracket": [lo, hi],
                             "state_before": None if self._pinned is None else self._pinned[2],
-                            "trials": self.trials}
+                            "furmidge_bound_deg": self._furmidge_bound(), "trials": self.trials}
             self.done = True
             self.message = f"slides at tilt {0.5 * (lo + hi):.4g} (between {lo:g} and {hi:g} degrees)"
             return

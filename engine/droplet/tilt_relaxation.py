@@ -38,7 +38,7 @@ import numpy as np
 
 from .dofs import NormalDofs
 from .hysteresis import HysteresisRelaxation
-from .incline import contact_angles_deg, incline_summary, line_angles
+from .incline import contact_angles_deg, incline_summary, line_angles, line_force
 from .model import Droplet
 from .solvers import make_solver
 from .solvers.base import Stepper
@@ -198,6 +198,20 @@ class TiltRelaxation(Stepper):
             else:
                 self._finish(self.inner.converged, self.inner.message)
         return residual
+
+    def weight_along_slope(self) -> float:
+        """G V sin(tilt): the drop's weight down the slope (units gamma L)."""
+        ph = self.state.physics
+        return ph.gravity * ph.volume * math.sin(math.radians(self.plane.tilt_deg))
+
+    def line_share(self) -> float:
+        """The contact line's pull up the slope (``incline.line_force``, from the angles sampled along
+        it) over the weight down it: 1 in a sound equilibrium (Newton's law along the slope). Below 1
+        the rest of the weight is held by the discretisation (a line creased or kinked where an
+        advanced arc meets pinned points: the near-line rows' spurious curvature), not by the angles;
+        1 when the plate is level."""
+        weight = self.weight_along_slope()
+        return line_force(self.state, self.plane) / weight if weight > 0 else 1.0
 
     def beyond_limits(self) -> float:
         """Degrees by which the contact angle along the line (samples) leaves [theta_R, theta_A] at most."""
