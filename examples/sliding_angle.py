@@ -8,7 +8,10 @@ are tilted 0, 5, 10, ... degrees by the tilt protocol (``engine.droplet.protocol
 tilts=...)``) until they slide; the critical tilt is bracketed to 0.5 degrees. The figure plots it
 against the Bond number Bo = G V^(2/3) with Furmidge's relation sin(alpha_c) = k w (cos theta_R -
 cos theta_A) / (G V) for published shape factors k (w: the base width of the level drop, which the
-pinned line keeps), and prints the engine's own k from the width of its last pinned state.
+pinned line keeps), and prints the engine's own k from the width of its last pinned state, the
+share of the weight that state's angles carry (``line_share``: 1 by Newton's law in a sound state)
+and the tilt above which its line could not hold the drop with every angle at its limit
+(``furmidge_bound_deg``).
 Needs matplotlib.
 """
 from __future__ import annotations
@@ -59,7 +62,8 @@ def main(argv=None) -> int:
     volumes = (0.5, 2.0) if args.quick else (0.35, 0.5, 1.0, 2.0, 4.0)
     hysteresis = math.cos(math.radians(RECEDING)) - math.cos(math.radians(ADVANCING))
     rows, runs = [], {}
-    print(f"{'V':>5} {'Bo':>6} {'alpha_c':>8} {'bracket':>17} {'downhill':>9} {'uphill':>7} {'w':>7} {'k':>6} {'wall s':>7}")
+    print(f"{'V':>5} {'Bo':>6} {'alpha_c':>8} {'bracket':>17} {'downhill':>9} {'uphill':>7} {'w':>7} {'k':>6} "
+          f"{'share':>6} {'bound':>6} {'wall s':>7}")
     for V in volumes:
         t0 = time.perf_counter()
         proto = tilt_until_sliding(V)
@@ -73,7 +77,8 @@ def main(argv=None) -> int:
         rows.append((V, bo, s["critical_tilt_deg"], k))
         runs[V] = proto
         print(f"{V:5.2f} {bo:6.3f} {s['critical_tilt_deg']:8.3f} [{s['bracket'][0]:7.3f}, {s['bracket'][1]:7.3f}] "
-              f"{before['downhill_angle_deg']:9.2f} {before['uphill_angle_deg']:7.2f} {before['width']:7.4f} {k:6.3f} {wall:7.1f}")
+              f"{before['downhill_angle_deg']:9.2f} {before['uphill_angle_deg']:7.2f} {before['width']:7.4f} {k:6.3f} "
+              f"{before['line_share']:6.3f} {s['furmidge_bound_deg']:6.2f} {wall:7.1f}")
     fig, ax = plt.subplots(figsize=(6.2, 4.2))
     V = np.geomspace(0.2, 6.0, 200)
     for (k, label), ls in zip(PUBLISHED_K, (":", "--", "-")):

@@ -25,10 +25,17 @@ step started. Detection rule (``sliding``):
   step, the relaxation can settle into a line creased where an advanced arc meets the pinned part
   instead of moving on: counted as sliding. Sound pinned states here stay below 0.7 in the
   residual, creased ones measured 1.2 to 100. The margin is a judgement: the released arc's angle
-  overshoots theta_A by 1 to 3 degrees between control points in sound states on 10 x 24 grids,
-  and more on grids with more rows (there the junctions' kinks are sharper, and a 24 x 24 drop is
-  called sliding early);
+  overshoots theta_A by 1 to 3 degrees between control points in sound states on 10 x 24 grids.
+  On grids with more rows the crease comes at lower tilts and is then not caught early but real
+  in the model (measured on 24 x 24: the contact control points next to the pinned ones advanced
+  0.015 to 0.023 against a last strip of rows 0.005 high, the angle at the line fell to 3.5
+  degrees between them, a pinned relaxation of that state keeps it, and the angles read over 2%
+  of the meridian stay within 73 to 91 degrees; but the line's angles then carry only 85-95% of
+  the weight, the folded strip the rest): the critical tilt falls with the rows;
 - otherwise the step's own outcome (converged: pinned equilibrium; else "did not converge").
+
+``line_share`` (Newton's law along the slope: the line's pull from its sampled angles over
+G V sin(tilt)) tells the sound pinned states (1 within 3%) from those partly held by such a crease.
 """
 from __future__ import annotations
 
