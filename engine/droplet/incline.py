@@ -51,35 +51,38 @@ def plate_coordinates(xy: np.ndarray, plane) -> np.ndarray:
     return np.stack([xy @ e / math.cos(math.radians(plane.tilt_deg)), xy @ a], axis=-1)
 
 
+def _uphill_segments(droplet: Droplet, plane, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The line in ``count`` segments: plan points (count, 2) and angles (count,) at their starts
+    (``line_angles``), and each segment's (nu . e_up) ds on the plate (count,): its step across
+    the slope, signed so that it is positive where the outward normal nu points uphill."""
+    xy, theta = line_angles(droplet, count)
+    t = plate_coordinates(xy, plane)  # (up the slope, across)
+    turn = np.sign(np.sum(t[:, 0] * np.roll(t[:, 1], -1) - np.roll(t[:, 0], -1) * t[:, 1]))  # +1: counter-clockwise
+    return xy, theta, turn * (np.roll(t[:, 1], -1) - t[:, 1])
+
+
 def line_force(droplet: Droplet, plane, count: int = 4 * LINE_SAMPLES) -> float:
     """The contact line's pull up the slope, closed integral of cos(theta) (nu . e_up) ds on the plate
     (nu the line's outward normal in the plate, e_up the uphill direction; units gamma L): what holds
     a pinned drop against its weight down the slope, G V sin(tilt) (Newton's law along the slope).
     Trapezoidal on ``count`` samples of the line (``line_angles``)."""
-    xy, theta = line_angles(droplet, count)
-    t = plate_coordinates(xy, plane)  # (up the slope, across)
+    _, theta, up = _uphill_segments(droplet, plane, count)
     c = np.cos(np.radians(theta))
-    d_across = np.roll(t[:, 1], -1) - t[:, 1]
-    mid = 0.5 * (c + np.roll(c, -1))
-    turn = np.sign(np.sum(t[:, 0] * np.roll(t[:, 1], -1) - np.roll(t[:, 0], -1) * t[:, 1]))  # +1: counter-clockwise
-    return float(turn * np.sum(mid * d_across))
+    return float(np.sum(0.5 * (c + np.roll(c, -1)) * up))
 
 
 def retention_capacity(droplet: Droplet, plane, count: int = 4 * LINE_SAMPLES) -> float:
     """The largest pull up the slope the contact line could give with its angles within the
     hysteresis limits: ``line_force`` with theta = theta_R wherever the line's outward normal
-    points uphill and theta_A where it points downhill (the limits read at the line's points).
+    points uphill and theta_A where it points downhill (the limits read at the segments' middles).
     For uniform limits it is w (cos theta_R - cos theta_A), w the width across the slope: a drop
     with G V sin(tilt) above it has no pinned equilibrium on this line (Furmidge's relation with
     k = 1 is an upper bound)."""
-    xy, _ = line_angles(droplet, count)
+    xy, _, up = _uphill_segments(droplet, plane, count)
     sub = droplet.physics.substrate
-    t = plate_coordinates(xy, plane)
-    turn = np.sign(np.sum(t[:, 0] * np.roll(t[:, 1], -1) - np.roll(t[:, 0], -1) * t[:, 1]))
-    d_across = turn * (np.roll(t[:, 1], -1) - t[:, 1])  # (nu . e_up) ds of each segment
     mid = 0.5 * (xy + np.roll(xy, -1, axis=0))
-    limit = np.where(d_across > 0, sub.receding_angle(mid[:, 0], mid[:, 1]), sub.advancing_angle(mid[:, 0], mid[:, 1]))
-    return float(np.sum(np.cos(np.radians(limit)) * d_across))
+    limit = np.where(up > 0, sub.receding_angle(mid[:, 0], mid[:, 1]), sub.advancing_angle(mid[:, 0], mid[:, 1]))
+    return float(np.sum(np.cos(np.radians(limit)) * up))
 
 
 def incline_summary(droplet: Droplet, plane) -> dict:
