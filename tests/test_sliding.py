@@ -14,7 +14,8 @@ References written here, none fitted to the engine's numbers:
   Coninck, Dunlop & Huillet 2017, pi/2 per radius) to 1 (Furmidge 1962: the front at theta_A, the
   rear at theta_R); widened to [0.7, 1.2] because the model's angles at the critical tilt overshoot
   theta_A and theta_R by up to about 1.5 degrees, which changes the effective hysteresis by up to a
-  quarter for small hysteresis (measured k: 0.86 to 1.13 on 10 x 24 grids);
+  quarter for small hysteresis (measured k: 0.86 to 1.13 on 10 x 24 grids before the tilt
+  protocol refused pinned states above the k = 1 bound; 0.83 to 1.00 since);
 - the critical tilt rises with the hysteresis (cos theta_R - cos theta_A) and falls with drop size.
 """
 import math
@@ -163,6 +164,26 @@ def furmidge_k(proto, G, V, advancing, receding):
 def test_critical_tilt_follows_furmidge_with_a_published_shape_factor(tilting_90_70):
     k = furmidge_k(tilting_90_70, 1.5, 1.0, 90, 70)
     assert K_BAND[0] <= k <= K_BAND[1], k
+
+
+def test_critical_tilt_agrees_on_24_and_32_columns_and_follows_furmidge():
+    """V = 1, 90/70, G = 1.5 on 10 x 24 and 10 x 32 (tilts every 5 degrees, bracket 0.25): the
+    critical tilts agree within 4% (measured 22.58 and 22.73; 21.95 on 10 x 48), and Furmidge's k
+    lies between 24/pi^3 = 0.774 (the smallest published shape factor, ElSherbini & Jacobi) and 1
+    (no line holds more than w (cos theta_R - cos theta_A): Newton's law along the slope). Only
+    the columns are refined here: more rows crease the line earlier (docs/substrates.md)."""
+    tilts = [0, 5, 10, 15, 20, 25, 30]
+    critical = []
+    for columns in (24, 32):
+        d = spherical_cap(volume=1.0, contact_angle=YOUNG, contact_line="free", gravity=1.5, rows=10, columns=columns)
+        d = d.with_physics(substrate=uniform_substrate(YOUNG, 90, 70).with_topography(PlaneTopography(0.0, 0.0)))
+        proto = Protocol(d, tilts=tilts, tolerance=0.25).run()
+        assert proto.sliding is not None, proto.message
+        k = furmidge_k(proto, 1.5, 1.0, 90, 70)
+        assert 24 / math.pi ** 3 <= k <= 1.0 + 1e-3, (columns, k)
+        assert proto.sliding["bracket"][0] <= proto.sliding["furmidge_bound_deg"]
+        critical.append(proto.sliding["critical_tilt_deg"])
+    assert abs(critical[0] - critical[1]) <= 0.04 * np.mean(critical), critical
 
 
 @pytest.mark.slow

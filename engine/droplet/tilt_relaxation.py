@@ -19,6 +19,12 @@ step started. Detection rule (``sliding``):
   more than ``CREEP`` base radii downhill, with both the advancing and the receding side of the
   line having moved (with hysteresis), or at all (without: a free line on a tilted plate with
   gravity has no equilibrium): sliding;
+- the step converged but the weight down the slope, G V sin(tilt), is more than the line could
+  hold with every angle at its limit (``incline.retention_capacity``: theta_R where its outward
+  normal points uphill, theta_A where downhill; w (cos theta_R - cos theta_A) for uniform limits):
+  no pinned state on that line exists (Newton's law along the slope), whatever the model's angles
+  read; without this clause the discretisation held V = 0.5 (10 x 24) at 43.6 degrees where the
+  bound is 38.0;
 - the step converged but the contact angle sampled along the line (not only where the control
   points act) leaves [theta_R, theta_A] by more than ``MARGIN`` degrees, or the state is creased
   (Young-Laplace rms, relative, above ``CREASE``): near the critical tilt, or after a large tilt
@@ -45,7 +51,7 @@ import numpy as np
 
 from .dofs import NormalDofs
 from .hysteresis import HysteresisRelaxation
-from .incline import contact_angles_deg, incline_summary, line_angles, line_force
+from .incline import contact_angles_deg, incline_summary, line_angles, line_force, retention_capacity
 from .model import Droplet
 from .solvers import make_solver
 from .solvers.base import Stepper
@@ -196,6 +202,9 @@ class TiltRelaxation(Stepper):
             if not self.inner.converged and both and self.travel > CREEP * self.radius:
                 self._slide(f"no pinned equilibrium: {self.inner.message}; the base centre travelled "
                             f"{self.travel:.4g} downhill")
+            elif self.hysteretic and self.inner.converged and self.weight_along_slope() > self.capacity():
+                self._slide(f"no pinned equilibrium: the weight down the slope ({self.weight_along_slope():.4g}) is more "
+                            f"than the line could hold with every angle at its limit ({self.capacity():.4g})")
             elif beyond > MARGIN:
                 self._slide(f"no pinned equilibrium: the line's angles leave [theta_R, theta_A] by {beyond:.3g} "
                             f"degrees (more than {MARGIN:g})")
@@ -210,6 +219,11 @@ class TiltRelaxation(Stepper):
         """G V sin(tilt): the drop's weight down the slope (units gamma L)."""
         ph = self.state.physics
         return ph.gravity * ph.volume * math.sin(math.radians(self.plane.tilt_deg))
+
+    def capacity(self) -> float:
+        """The most the line could pull up the slope with its angles within the limits
+        (``incline.retention_capacity``; Furmidge's relation with k = 1)."""
+        return retention_capacity(self.state, self.plane)
 
     def line_share(self) -> float:
         """The contact line's pull up the slope (``incline.line_force``, from the angles sampled along
