@@ -19,16 +19,29 @@ step started. Detection rule (``sliding``):
   more than ``CREEP`` base radii downhill, with both the advancing and the receding side of the
   line having moved (with hysteresis), or at all (without: a free line on a tilted plate with
   gravity has no equilibrium): sliding;
+- the step converged but the weight down the slope, G V sin(tilt), is more than the line could
+  hold with every angle at its limit (``incline.retention_capacity``: theta_R where its outward
+  normal points uphill, theta_A where downhill; w (cos theta_R - cos theta_A) for uniform limits):
+  no pinned state on that line exists (Newton's law along the slope), whatever the model's angles
+  read; without this clause the discretisation held V = 0.5 (10 x 24) at 43.6 degrees where the
+  bound is 38.0;
 - the step converged but the contact angle sampled along the line (not only where the control
   points act) leaves [theta_R, theta_A] by more than ``MARGIN`` degrees, or the state is creased
   (Young-Laplace rms, relative, above ``CREASE``): near the critical tilt, or after a large tilt
   step, the relaxation can settle into a line creased where an advanced arc meets the pinned part
   instead of moving on: counted as sliding. Sound pinned states here stay below 0.7 in the
   residual, creased ones measured 1.2 to 100. The margin is a judgement: the released arc's angle
-  overshoots theta_A by 1 to 3 degrees between control points in sound states on 10 x 24 grids,
-  and more on grids with more rows (there the junctions' kinks are sharper, and a 24 x 24 drop is
-  called sliding early);
+  overshoots theta_A by 1 to 3 degrees between control points in sound states on 10 x 24 grids.
+  On grids with more rows the crease comes at lower tilts and is then not caught early but real
+  in the model (measured on 24 x 24: the contact control points next to the pinned ones advanced
+  0.015 to 0.023 against a last strip of rows 0.005 high, the angle at the line fell to 3.5
+  degrees between them, a pinned relaxation of that state keeps it, and the angles read over 2%
+  of the meridian stay within 73 to 91 degrees; but the line's angles then carry only 85-95% of
+  the weight, the folded strip the rest): the critical tilt falls with the rows;
 - otherwise the step's own outcome (converged: pinned equilibrium; else "did not converge").
+
+``line_share`` (Newton's law along the slope: the line's pull from its sampled angles over
+G V sin(tilt)) tells the sound pinned states (1 within 3%) from those partly held by such a crease.
 """
 from __future__ import annotations
 
@@ -38,7 +51,7 @@ import numpy as np
 
 from .dofs import NormalDofs
 from .hysteresis import HysteresisRelaxation
-from .incline import contact_angles_deg, incline_summary, line_angles
+from .incline import contact_angles_deg, incline_summary, line_angles, line_force, retention_capacity
 from .model import Droplet
 from .solvers import make_solver
 from .solvers.base import Stepper
@@ -189,6 +202,9 @@ class TiltRelaxation(Stepper):
             if not self.inner.converged and both and self.travel > CREEP * self.radius:
                 self._slide(f"no pinned equilibrium: {self.inner.message}; the base centre travelled "
                             f"{self.travel:.4g} downhill")
+            elif self.hysteretic and self.inner.converged and self.weight_along_slope() > self.capacity():
+                self._slide(f"no pinned equilibrium: the weight down the slope ({self.weight_along_slope():.4g}) is more "
+                            f"than the line could hold with every angle at its limit ({self.capacity():.4g})")
             elif beyond > MARGIN:
                 self._slide(f"no pinned equilibrium: the line's angles leave [theta_R, theta_A] by {beyond:.3g} "
                             f"degrees (more than {MARGIN:g})")
@@ -198,6 +214,25 @@ class TiltRelaxation(Stepper):
             else:
                 self._finish(self.inner.converged, self.inner.message)
         return residual
+
+    def weight_along_slope(self) -> float:
+        """G V sin(tilt): the drop's weight down the slope (units gamma L)."""
+        ph = self.state.physics
+        return ph.gravity * ph.volume * math.sin(math.radians(self.plane.tilt_deg))
+
+    def capacity(self) -> float:
+        """The most the line could pull up the slope with its angles within the limits
+        (``incline.retention_capacity``; Furmidge's relation with k = 1)."""
+        return retention_capacity(self.state, self.plane)
+
+    def line_share(self) -> float:
+        """The contact line's pull up the slope (``incline.line_force``, from the angles sampled along
+        it) over the weight down it: 1 in a sound equilibrium (Newton's law along the slope). Below 1
+        the rest of the weight is held by the discretisation (a line creased or kinked where an
+        advanced arc meets pinned points: the near-line rows' spurious curvature), not by the angles;
+        1 when the plate is level."""
+        weight = self.weight_along_slope()
+        return line_force(self.state, self.plane) / weight if weight > 0 else 1.0
 
     def beyond_limits(self) -> float:
         """Degrees by which the contact angle along the line (samples) leaves [theta_R, theta_A] at most."""
