@@ -13,26 +13,18 @@ against Green's theorem on its own contact line (measured 2.4e-7 relative).
 """
 from __future__ import annotations
 
-import importlib.util
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from example_scripts import load_example
 from references.wenzel import roughness_grooves, wenzel_angle_deg
 
-ROOT = Path(__file__).resolve().parents[1]
 
 
-def _example():
-    spec = importlib.util.spec_from_file_location("grooves_wenzel", ROOT / "examples" / "grooves_wenzel.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
-
-EX = _example()
+EX = load_example("grooves_wenzel")
 THETA_W = wenzel_angle_deg(EX.YOUNG, roughness_grooves(EX.SLOPE / (2 * np.pi), 1.0))
 
 
