@@ -15,8 +15,8 @@ class _Metric:
         return self._lu.solve(g)
 
 
-def _two_loop(pairs, K, G):
-    """H G with H0 = gamma K^-1, gamma = s.y / y.K^-1 y of the newest pair."""
+def _two_loop(pairs, K, G, gamma=None):
+    """H G with H0 = gamma K^-1, gamma = s.y / y.K^-1 y of the newest pair unless given."""
     Q = G.copy()
     alphas = []
     for s, y in reversed(pairs):
@@ -24,7 +24,9 @@ def _two_loop(pairs, K, G):
         alphas.append(alpha)
         Q -= np.outer(y, alpha)
     s, y = pairs[-1]
-    R = (s @ y) / (y @ np.linalg.solve(K, y)) * np.linalg.solve(K, Q)
+    if gamma is None:
+        gamma = (s @ y) / (y @ np.linalg.solve(K, y))
+    R = gamma * np.linalg.solve(K, Q)
     for (s, y), alpha in zip(pairs, reversed(alphas)):
         beta = (y @ R) / (s @ y)
         R += np.outer(s, alpha - beta)
@@ -88,3 +90,36 @@ def test_masked_metric_is_the_inverse_of_the_free_block():
     expected[F] = np.linalg.solve(K.toarray()[np.ix_(F, F)], G[F])
     np.testing.assert_allclose(masked.solve(G), expected, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(masked.solve(G[:, 0]), expected[:, 0], rtol=1e-10, atol=1e-12)
+
+
+def test_pairs_kept_across_a_new_metric_use_it():
+    """A resampled grid keeps the stored pairs (``carried``, here unmoved) under its new metric: H G is then the
+    two-loop recursion of the same pairs with H0 = K_new^-1 (unscaled until a pair of the new grid
+    arrives), not with the old K; the next pair brings back gamma = s.y / y.K^-1 y."""
+    rng = np.random.default_rng(5)
+    n = 30
+    A, B = rng.standard_normal((2, n, n))
+    K_old = sp.csr_matrix(A @ A.T + n * np.eye(n))
+    K_new = sp.csr_matrix(B @ B.T + n * np.eye(n))
+    Hess = np.diag(rng.uniform(1, 10, n))
+    lbfgs = MetricLBFGS(memory=3)
+    x, pairs = rng.standard_normal(n), []
+    for _ in range(5):
+        G = np.column_stack([Hess @ x, np.ones(n)])
+        s = -0.1 * lbfgs.apply(_Metric(K_old), G)[:, 0]
+        lbfgs.remember(s, Hess @ s, 0.0)
+        pairs.append((s, Hess @ s))
+        x = x + s
+    lbfgs.apply(_Metric(K_old), np.column_stack([Hess @ x, np.ones(n)]))  # stores the last pair
+    assert lbfgs.fits(n) and not lbfgs.fits(n + 1)
+    lbfgs.carried(lambda rows: rows, _Metric(K_new))
+    G = rng.standard_normal((n, 2))
+    np.testing.assert_allclose(lbfgs.apply(_Metric(K_new), G), _two_loop(pairs[-3:], K_new.toarray(), G, 1.0),
+                               rtol=1e-9, atol=1e-12)
+    assert not np.allclose(lbfgs.apply(_Metric(K_new), G), _two_loop(pairs[-3:], K_old.toarray(), G, 1.0), rtol=1e-3)
+    s = rng.standard_normal(n)
+    lbfgs.remember(s, Hess @ s, 0.0)
+    pairs.append((s, Hess @ s))
+    G = G + np.column_stack([Hess @ s, np.zeros(n)])  # the gradients at the step's end: y = their change
+    np.testing.assert_allclose(lbfgs.apply(_Metric(K_new), G), _two_loop(pairs[-3:], K_new.toarray(), G),
+                               rtol=1e-9, atol=1e-12)

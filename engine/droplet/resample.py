@@ -27,6 +27,7 @@ from ..loft.parameters import _row_parameters
 from ..nurbs.basis import _ders_basis, _find_span
 from .lofting_bases import lofting_bases
 from .model import Droplet
+from .resample_shift import PointShift, fractional_index, on_control_points
 
 
 def _local_step(target: np.ndarray, closed: bool) -> np.ndarray:
@@ -183,7 +184,7 @@ def _sampled(control: np.ndarray, basis: np.ndarray) -> np.ndarray:
     return (control.reshape(ncp, -1).T @ basis.T).reshape(C, 3, -1).transpose(1, 0, 2)
 
 
-def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool) -> np.ndarray:
+def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool) -> tuple[np.ndarray, np.ndarray]:
     """New points at target arc-length fractions along every u iso-curve through the data columns.
 
     The iso-curve of column j has the control points sum_b P[:, b] N_b(v_j) (one v product for all
@@ -195,13 +196,15 @@ def _redistribute_along_u(droplet: Droplet, target: np.ndarray, keep_ends: bool)
     frac = _fractions(_sampled(columns, basis), closed=False)  # (n, F)
     u_new = _interp_rows(np.broadcast_to(target, (frac.shape[0], target.size)), frac, fine)  # (n, m)
     pts = _on_curves(droplet.degree, droplet.lofter.knots_u, None, columns, u_new.T)  # (m, n, 3)
+    rows = fractional_index(u_new.T, droplet.params[0], closed=False)  # (m, n)
     if keep_ends:
         pts[0], pts[-1] = droplet.points[0], droplet.points[-1]
-    return pts
+        rows[0], rows[-1] = 0.0, droplet.shape[0] - 1.0
+    return pts, rows
 
 
 def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, closed: bool,
-                          anchor: float | None = None) -> np.ndarray:
+                          anchor: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """New points at target arc-length fractions along the v iso-curves of the given data rows.
 
     The iso-curve through data row i is the interpolant of that row alone (the surface's u basis
@@ -209,6 +212,7 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     Fractions along a closed row are counted from the point at azimuth ``anchor`` around the
     vertical axis through the row's own centre (``ring_centers``), the azimuth of the first
     contact-line point around the base: all rings start on one meridian, the grid is not twisted.
+    Also returns where the new points were in the old columns (fractional column indices, (m, n)).
     """
     lofter = droplet.lofter
     fine, basis = lofting_bases(lofter).fine_v
@@ -233,7 +237,9 @@ def _redistribute_along_v(droplet: Droplet, target: np.ndarray, rows: slice, clo
     v_new = _interp_rows(wanted, frac, fine)  # (r, n)
     fold = droplet.shape[1] if lofter.periodic_v else None
     pts[rows] = np.swapaxes(_on_curves(droplet.degree, lofter.knots_v, fold, curves, v_new.T), 0, 1)
-    return pts
+    cols = PointShift.identity(*droplet.shape, closed).cols
+    cols[rows] = fractional_index(v_new, droplet.params[1], closed)
+    return pts, cols
 
 
 ON_TARGET = 0.01  # a direction whose points are all this close to their targets (in spacings) is left as it
@@ -242,39 +248,49 @@ PARAMETER_TOLERANCE = 0.1  # keep the lofting while the new chord parameters mov
                            # fraction of the smallest parameter step
 
 
-def resample(droplet: Droplet) -> Droplet:
+def resample(droplet: Droplet, shift: bool = False) -> Droplet | tuple[Droplet, PointShift]:
     """Data points redistributed to their target spacing on the current surface.
 
     Contact-line points keep their positions when the line is pinned, and stay on the substrate
     when it is free. The redistributed points sit at their target arc-length fractions, which is
     what their chord-length parameters were computed from, so the lofting (parameters, knots,
     factorisations) is kept while the new points' own chord parameters stay within
-    ``PARAMETER_TOLERANCE`` of it; otherwise they get new parameters and knots.
+    ``PARAMETER_TOLERANCE`` of it; otherwise they get new parameters and knots. With ``shift``,
+    also returns where the new control points came from on the old grid (``PointShift``).
     """
     tu, tv = target_fractions(droplet)
     pinned = droplet.physics.pinned
     polar = droplet.layout == "polar"
+    moved = PointShift.identity(*droplet.shape, polar)
+    rows, cols = moved.rows, moved.cols
     if _drift_along_u(droplet) <= ON_TARGET:
         step1 = droplet  # the meridians are on target already
     else:
-        step1 = droplet._moved(_redistribute_along_u(droplet, tu, keep_ends=pinned or not polar))
+        pts1, rows = _redistribute_along_u(droplet, tu, keep_ends=pinned or not polar)
+        step1 = droplet._moved(pts1)
     m = droplet.shape[0]
     if _drift_along_v(step1) <= ON_TARGET:
         pts = np.array(step1.points)  # the rings are on target (an axisymmetric motion moves along u)
     elif polar:
-        rows = slice(1, m - 1 if pinned else m)
         anchor = float(_azimuth(step1.points[-1, 0], base_center(step1)))
-        pts = _redistribute_along_v(step1, tv, rows, closed=True, anchor=anchor)
+        pts, cols = _redistribute_along_v(step1, tv, slice(1, m - 1 if pinned else m), closed=True, anchor=anchor)
     else:
-        pts = _redistribute_along_v(step1, tv, slice(1, m - 1), closed=False)
+        pts, cols = _redistribute_along_v(step1, tv, slice(1, m - 1), closed=False)
         if pinned:
             pts[:, 0], pts[:, -1] = step1.points[:, 0], step1.points[:, -1]
+            cols[:, 0], cols[:, -1] = 0.0, droplet.shape[1] - 1.0
     if pinned:
         contact = droplet.contact_mask
         pts[contact] = droplet.points[contact]
-    if parameters_still_fit(droplet, pts):
-        return droplet._moved(pts)
-    return droplet.reparameterized(pts)
+    kept = parameters_still_fit(droplet, pts)
+    out = droplet._moved(pts) if kept else droplet.reparameterized(pts)
+    if not shift:
+        return out
+    if not kept:
+        return out, None
+    lofter = droplet.lofter
+    return out, on_control_points(PointShift(rows, cols, polar), droplet.degree, (lofter.knots_u, lofter.knots_v),
+                                  droplet.params)
 
 
 def parameters_still_fit(droplet: Droplet, points: np.ndarray) -> bool:

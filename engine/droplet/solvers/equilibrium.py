@@ -28,6 +28,7 @@ from ..model import Droplet
 from ..frame import world_metric_view
 from ..preconditioner import Metric, MetricAssembler
 from ..resample import grid_quality, resample
+from ..resample_shift import PointShift
 from .base import Stepper
 from .lbfgs import MetricLBFGS
 
@@ -44,6 +45,9 @@ _DIP_RATE = 0.1          # a dip already beyond that may deepen by this fraction
 _YOUNG_MISMATCH_DEG = 10.0  # a free line converged this far off the Young angle is no equilibrium
 _COLLAPSED_LINE = 1e-3   # a free line whose radius is this fraction of the drop's height has detached
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
+_CARRY_RESIDUAL = 1e-2   # above this residual a resampling carries the quasi-Newton memory to its new points
+                         # (a travelling line: 23 restarts in 100 steps on stripes); closer to convergence it
+                         # restarts (a drop free to slide inside a patch, carried on, ran onto the edge)
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 _QUALITY_MOTION = 0.01    # the grid quality is measured again once a control point moved this many spacings
 _AREA_GRADIENT_POINTS = 1024  # control points from which the area rule's volume gradient is used ...
@@ -119,7 +123,7 @@ class EquilibriumSolver(Stepper):
         self._final_resamples = _FINAL_RESAMPLES
 
     # -------------------------------------------------------------- state
-    def _adopt(self, droplet: Droplet) -> None:
+    def _adopt(self, droplet: Droplet, shift: PointShift | None = None) -> None:
         """Start from a droplet (at creation and after a resample); its lofting may be new.
 
         On a polar grid the first ring of control points is first put into one plane through the
@@ -134,10 +138,12 @@ class EquilibriumSolver(Stepper):
             P = flatten_apex_ring(P)
             self._set_points(P)
         self.P = np.ascontiguousarray(P)
-        self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE)
+        self._rebase(metric=self.metric is None or self._metric_age >= _METRIC_AGE, shift=shift)
 
-    def _rebase(self, metric: bool = True) -> None:
-        """New motion directions at the current shape; the quasi-Newton memory restarts.
+    def _rebase(self, metric: bool = True, shift: PointShift | None = None) -> None:
+        """New motion directions at the current shape; the quasi-Newton memory restarts, unless the
+        shape is a resampling's (``shift`` says where its points came from): its pairs are then
+        carried to the new points (``_carry_memory``).
 
         The metric is refactorised only when asked: it merely preconditions and its dof structure
         does not change, so a re-base after a large motion costs a few surface evaluations.
@@ -152,7 +158,10 @@ class EquilibriumSolver(Stepper):
             self._metric_age = 0
         self.w = np.zeros(self.dofs.size)
         self._pair = None  # the memory restarts: a deferred step's pair is not needed
-        self.lbfgs = MetricLBFGS(self.memory)
+        if shift is not None and self.lbfgs.fits(self.dofs.size):
+            self.lbfgs.carried(lambda rows: self._carry(rows, shift), self.metric)
+        else:
+            self.lbfgs = MetricLBFGS(self.memory)
         self.spacing = _grid_spacing(self.state.points)
         current = getattr(self, "eval", None)
         if current is not None and self._evaluated is self.P:
@@ -168,6 +177,19 @@ class EquilibriumSolver(Stepper):
         self.D = self.dofs.displacement(self.h, self.P.shape)
         self.volume_D = self.model.volume_along(self.D)
         self.rebases += 1
+
+    def _carry(self, rows: np.ndarray, shift: PointShift) -> np.ndarray:
+        """Vectors on the unknowns (k, size) carried through a resampling: the unknowns that are one
+        control point's own take the value interpolated where its point came from (``PointShift``);
+        the shared ones (a polar grid's apex plane) keep theirs."""
+        own = self.dofs.unknowns[..., 0]  # (m, n), -1 for a point that does not move
+        single = np.bincount(own[own >= 0], minlength=self.dofs.size) == 1
+        mine = (own >= 0) & single[np.maximum(own, 0)]
+        field = np.zeros((rows.shape[0],) + own.shape)
+        field[:, own >= 0] = rows[:, own[own >= 0]]
+        out = rows.copy()
+        out[:, own[mine]] = shift.carry(field)[:, mine]
+        return out
 
     def _restore_volume(self) -> None:
         """Move to the target volume along the restoring direction and evaluate there.
@@ -205,7 +227,7 @@ class EquilibriumSolver(Stepper):
         if status in ("converged", "rounding"):
             if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
                 self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
-                if not self._try_resample():
+                if not self._try_resample(carry_memory=False):
                     self._final_resamples = _FINAL_RESAMPLES  # this grid beats its redistribution: keep it
             elif (off := self._young_mismatch()) > _YOUNG_MISMATCH_DEG:
                 self._finish(False, f"stopped at a stationary point that is no equilibrium: the contact angle is "
@@ -232,7 +254,7 @@ class EquilibriumSolver(Stepper):
                                     + (", pulled away by G < 0" if physics.gravity < 0 else "")
                                     + "; it has no equilibrium on it")
             elif self._drift(self._resample_quality) > self._resample_quality:
-                self._try_resample()
+                self._try_resample(carry_memory=residual > _CARRY_RESIDUAL)
             elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
                 self._rebase(metric=False)
         return residual
@@ -339,8 +361,12 @@ class EquilibriumSolver(Stepper):
             self.lbfgs.remember(s, (g - g_old) - lam * (a - a_old), lam)
         return g, a
 
-    def _try_resample(self) -> bool:
+    def _try_resample(self, carry_memory: bool = True) -> bool:
         """Redistribute the data points on the current surface and keep the new grid only if it pays.
+
+        With ``carry_memory`` the L-BFGS pairs are carried to the new points (``_carry``) instead of
+        restarting: a lengthening line is resampled every few steps, and each restart cost the
+        curvature it had learnt.
 
         The redistributed grid is interpolated again, which changes the shape slightly; it is kept
         once a few iterations on it bring the energy below where it was (a better discretisation),
@@ -351,7 +377,8 @@ class EquilibriumSolver(Stepper):
         before = self.eval.energy
         self.resamples += 1
         self._metric_age += 1
-        self._adopt(resample(self.state))
+        new, shift = resample(self.state, shift=True)
+        self._adopt(new, shift=shift if carry_memory else None)
         self._restore_volume()
         for _ in range(_RESAMPLE_TRIAL):
             if self.eval.energy <= before:

@@ -4,12 +4,15 @@ H = gamma K^-1 + [S, gamma K^-1 Y] M [S, gamma K^-1 Y]^T (Byrd, Nocedal & Schnab
 Wright Eq. 7.24 with H0 = gamma K^-1), gamma = s.y / y.K^-1 y of the newest pair (N&W Eq. 7.20 in
 the K metric). Applying H to a few columns costs one factorised solve and products with the m
 stored pairs, no Python loop over them. K^-1 y of a new pair needs no solve of its own: y is a
-difference of gradients, and K^-1 of both gradients was computed when they were used.
+difference of gradients, and K^-1 of both gradients was computed when they were used. Across a
+resampling of the grid the pairs can be carried to the new unknowns (``carried``).
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy.linalg.lapack import dtrtrs
+
+_CARRIED_CURVATURE = 0.5  # a carried pair keeps at least this share of its s.y, or it is dropped
 
 
 class MetricLBFGS:
@@ -25,6 +28,7 @@ class MetricLBFGS:
         self._count = 0
         self._pending = None  # (s, y, lam, K^-1 [g, a] at the step's start) awaiting K^-1 y
         self._last = None
+        self._unit_scale = False  # H0 = K^-1 itself while the pairs are carried ones (``carried``)
 
     def __len__(self) -> int:
         return self._count
@@ -38,7 +42,34 @@ class MetricLBFGS:
         if self._S is not None:
             other._S, other._Y, other._KY = self._S.copy(), self._Y.copy(), self._KY.copy()
         other._count, other._pending, other._last = self._count, self._pending, self._last
+        other._unit_scale = self._unit_scale
         return other
+
+    def fits(self, size: int) -> bool:
+        """Whether pairs are stored for ``size`` unknowns."""
+        return self._count > 0 and self._S.shape[1] == size
+
+    def carried(self, carry, metric) -> None:
+        """Keep the pairs for new unknowns of the same number (a resampled grid): ``carry`` maps the
+        stacked s and y (2k, size) to the new unknowns, and their K^-1 y are recomputed with the new
+        metric in one multi-column solve. A pair whose s.y the carrying shrinks below
+        ``_CARRIED_CURVATURE`` of its own is dropped (nearly dependent pairs would make the small
+        triangular solves ill-conditioned), as is a pair awaiting K^-1 y. Until a pair of the new
+        grid arrives H0 is K^-1 unscaled: the carried newest pair's gamma scaled a jumping line's
+        steps up (a line crossing a ring onto its inner edge folded)."""
+        self._pending = None
+        m = self._count
+        if not m:
+            return
+        self._unit_scale = True
+        SY = carry(np.concatenate([self._S[:m], self._Y[:m]]))
+        S, Y = SY[:m], SY[m:]
+        keep = np.einsum("ij,ij->i", S, Y) > _CARRIED_CURVATURE * np.einsum("ij,ij->i", self._S[:m], self._Y[:m])
+        k = int(keep.sum())
+        self._S[:k], self._Y[:k] = S[keep], Y[keep]
+        if k:
+            self._KY[:k] = metric.solve(np.ascontiguousarray(self._Y[:k].T)).T
+        self._count = k
 
     def _append(self, s: np.ndarray, y: np.ndarray, Ky: np.ndarray) -> None:
         if self._S is None or self._S.shape[1] != s.size:
@@ -49,6 +80,7 @@ class MetricLBFGS:
                 B[:-1] = B[1:]
             self._count -= 1
         k = self._count
+        self._unit_scale = False
         self._S[k], self._Y[k], self._KY[k] = s, y, Ky
         self._count += 1
 
@@ -64,7 +96,7 @@ class MetricLBFGS:
         if m == 0:
             return KG
         S, Y, KY = self._S[:m], self._Y[:m], self._KY[:m]  # rows are the pairs
-        gamma = float(S[-1] @ Y[-1]) / float(Y[-1] @ KY[-1])
+        gamma = 1.0 if self._unit_scale else float(S[-1] @ Y[-1]) / float(Y[-1] @ KY[-1])
         STY = S @ Y.T  # its upper triangle is R; LAPACK's triangular solves read only that
         middle = gamma * (Y @ KY.T)
         middle.flat[::m + 1] += STY.flat[::m + 1]
