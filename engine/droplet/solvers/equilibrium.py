@@ -45,9 +45,12 @@ _DIP_RATE = 0.1          # a dip already beyond that may deepen by this fraction
 _YOUNG_MISMATCH_DEG = 10.0  # a free line converged this far off the Young angle is no equilibrium
 _COLLAPSED_LINE = 1e-3   # a free line whose radius is this fraction of the drop's height has detached
 _RESAMPLE_TRIAL = 10     # iterations a resampled grid gets to beat the energy of the old one
-_CARRY_RESIDUAL = 1e-2   # above this residual a resampling carries the quasi-Newton memory to its new points
-                         # (a travelling line: 23 restarts in 100 steps on stripes); closer to convergence it
-                         # restarts (a drop free to slide inside a patch, carried on, ran onto the edge)
+_CARRY_RESIDUAL = 1e-2   # above this residual a resampling on a patterned substrate carries the quasi-Newton
+                         # memory to its new points (a travelling line: 23 restarts in 100 steps on stripes);
+                         # closer to convergence it restarts (a drop free to slide inside a patch, carried on,
+                         # ran onto the edge). A uniform substrate always restarts: a bumpy start's free cap
+                         # then converged on a grid further off target (quality 0.011 instead of 0.003) with
+                         # the contact line's curvature 6x less accurate than the middle's
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 _QUALITY_MOTION = 0.01    # the grid quality is measured again once a control point moved this many spacings
 _AREA_GRADIENT_POINTS = 1024  # control points from which the area rule's volume gradient is used ...
@@ -254,7 +257,7 @@ class EquilibriumSolver(Stepper):
                                     + (", pulled away by G < 0" if physics.gravity < 0 else "")
                                     + "; it has no equilibrium on it")
             elif self._drift(self._resample_quality) > self._resample_quality:
-                self._try_resample(carry_memory=residual > _CARRY_RESIDUAL)
+                self._try_resample(carry_memory=physics.patterned and residual > _CARRY_RESIDUAL)
             elif np.abs(self.w).max() > _REBASE_FRACTION * self.spacing:
                 self._rebase(metric=False)
         return residual
