@@ -380,8 +380,8 @@ class EquilibriumSolver(Stepper):
         before = self.eval.energy
         self.resamples += 1
         self._metric_age += 1
-        new, shift = resample(self.state, shift=True)
-        self._adopt(new, shift=shift if carry_memory else None)
+        new, shift = resample(self.state, shift=True) if carry_memory else (resample(self.state), None)
+        self._adopt(new, shift=shift)
         self._restore_volume()
         for _ in range(_RESAMPLE_TRIAL):
             if self.eval.energy <= before:
