@@ -200,15 +200,20 @@ def mutual_splits(edges: Edges) -> tuple[list, list]:
 
 
 def point_in_closed_curve(Q: np.ndarray, polygon: np.ndarray) -> np.ndarray:
-    """Even-odd test of points Q (k, 2) against a closed polygon (N, 2) (a fine sampling of C)."""
+    """Even-odd test of points Q (k, 2) against a closed polygon (N, 2) (a fine sampling of C).
+
+    The crossing abscissae are computed only for the (point, side) pairs whose side straddles the
+    point's height (a handful of the k N pairs), where the side's height difference is nonzero.
+    """
     if not len(Q):
         return np.zeros(0, dtype=bool)
-    a, b = polygon, np.roll(polygon, -1, axis=0)
+    ay = polygon[:, 1]
+    by = np.concatenate([ay[1:], ay[:1]])
     y = Q[:, 1, None]
-    crosses = (a[None, :, 1] > y) != (b[None, :, 1] > y)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xc = a[None, :, 0] + (y - a[None, :, 1]) * (b[None, :, 0] - a[None, :, 0]) / (b[None, :, 1] - a[None, :, 1])
-    return (np.count_nonzero(crosses & (Q[:, 0, None] < xc), axis=1) % 2) == 1
+    q, e = np.nonzero((ay[None, :] > y) != (by[None, :] > y))
+    a, b = polygon[e], polygon[(e + 1) % len(polygon)]
+    xc = a[:, 0] + (Q[q, 1] - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return (np.bincount(q[Q[q, 0] < xc], minlength=len(Q)) % 2) == 1
 
 
 def edge_sum(edges: Edges, seg_cuts: list, circ_cuts: list, f, polygon: np.ndarray, scale: float) -> float:
