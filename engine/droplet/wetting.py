@@ -112,12 +112,13 @@ class SharpWetting:
         a, b = a[keep], b[keep]
         nodes = (a[:, None] + (b - a)[:, None] * self.gx).ravel()
         weights = ((b - a)[:, None] * self.gw).ravel()
-        span, s, _ = self._local(0.5 * (a + b))
-        mids = _horner(coef[span], s)[0]
-        fm = np.asarray(f(mids[:, 0], mids[:, 1]), float)
-        span, s, h = self._local(nodes)
-        B = self._power_basis(span, s)
+        # the pieces' midpoints (where f is read) and the Gauss nodes in one pass over the power forms
+        span, s, h = self._local(np.concatenate([0.5 * (a + b), nodes]))
         C, T = _horner(coef[span], s)  # the curve from its spans' power forms, not from B
+        k = len(a)
+        fm = np.asarray(f(C[:k, 0], C[:k, 1]), float)
+        span, s, h, C, T = span[k:], s[k:], h[k:], C[k:], T[k:]
+        B = self._power_basis(span, s)
         T /= h[:, None]
         wf = weights * np.repeat(fm, len(self.gx))
         total = float(np.sum(wf * C[:, 0] * T[:, 1]))
