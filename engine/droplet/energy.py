@@ -445,10 +445,13 @@ class EnergyModel:
         Y = c[1] + t[:, None] * R[None, :, 1]
         return float(np.sum((wt * t)[:, None] * f(X, Y) * (w * jac)[None, :]))
 
-    def volume_gradient(self, P: np.ndarray) -> np.ndarray:
-        """dV/dP (nu, nv, 3) alone: the volume rule's products, no area (what a re-base needs)."""
+    def volume_gradient(self, P: np.ndarray, values: np.ndarray | None = None) -> np.ndarray:
+        """dV/dP (nu, nv, 3) alone: the volume rule's products, no area (what a re-base needs).
+
+        ``values``: P's nodal values on the volume rule (``volume_grid.values(P)``) if the caller has them.
+        """
         grid = self.volume_grid
-        X = grid.values(P)
+        X = grid.values(P) if values is None else values
         A = np.empty_like(X)
         _blockwise(_volume_block, grid, X, A, np.zeros(4))
         return grid.pull_back(A)

@@ -64,9 +64,12 @@ class VolumeCubic:
         """t with V(X + t D) = target, the root nearest to 0 (NaN if the cubic has no real root)."""
         return solve_cubic_nearest(self.coefficients(X), target)
 
-    def restore(self, X: np.ndarray, target: float) -> "Restored":
-        """The point X + t D of volume ``target``, t the root nearest to 0 (NaN if none)."""
-        values = self.grid.values(X)
+    def restore(self, X: np.ndarray, target: float, values: np.ndarray | None = None) -> "Restored":
+        """The point X + t D of volume ``target``, t the root nearest to 0 (NaN if none).
+
+        ``values``: X's nodal values on the grid if the caller has them (not modified).
+        """
+        values = self.grid.values(X) if values is None else values
         c = self.coefficients(X, values)
         t = solve_cubic_nearest(c, target)
         volume = ((c[3] * t + c[2]) * t + c[1]) * t + c[0]

@@ -172,7 +172,9 @@ class EquilibriumSolver(Stepper):
         if current is not None and self._evaluated is self.P and current.exact_volume_gradient:
             grad_volume = current.grad_volume  # same points: the evaluation still holds
         else:  # new points (adopted), or the area rule's gradient: the exact one for the restoring motion
-            grad_volume = self.model.volume_gradient(self.P)
+            values = self.model.volume_grid.values(self.P)
+            grad_volume = self.model.volume_gradient(self.P, values)
+            self._volume_values = (self.P, values)  # the restoring cubic at these points needs them again
         a = self.dofs.pull_back(grad_volume)
         if self._free is not None:
             a = a * self._free
@@ -199,7 +201,10 @@ class EquilibriumSolver(Stepper):
 
         As in a line-search trial, the restoring cubic's nodal values serve the evaluation too.
         """
-        restored = self.volume_D.restore(self.P, self.state.physics.volume)
+        kept = getattr(self, "_volume_values", None)
+        values = kept[1] if kept is not None and kept[0] is self.P else None
+        self._volume_values = None
+        restored = self.volume_D.restore(self.P, self.state.physics.volume, values)
         t = restored.t
         if not np.isfinite(t):
             raise ValueError("volume: the target volume cannot be reached from this shape by a smooth "
