@@ -167,3 +167,23 @@ def test_coincident_edges_count_once():
     # the polygon of 20000 sides misses ~1e-8 of the area; a shared piece counted twice adds
     # (cos_left - cos_right) x times its length, ~0.1 here
     assert -ev.wetting_term == pytest.approx(ref, abs=1e-6)
+
+
+def test_even_odd_test_against_the_curve_it_samples():
+    """point_in_closed_curve against the closed form of a star r(phi) = 1 + 0.3 sin(3 phi) sampled
+    by 512 points, for points off the boundary by more than the sampling's chord error, and
+    against a square whose vertices' heights the query points share (sides at a point's height)."""
+    from engine.substrate.clipping import point_in_closed_curve
+    phi = np.linspace(0.0, 2 * np.pi, 512, endpoint=False)
+    r = 1 + 0.3 * np.sin(3 * phi)
+    star = np.stack([r * np.cos(phi), r * np.sin(phi)], axis=1)
+    Q = np.random.default_rng(3).uniform(-1.4, 1.4, (400, 2))
+    rho, angle = np.hypot(Q[:, 0], Q[:, 1]), np.arctan2(Q[:, 1], Q[:, 0])
+    edge = 1 + 0.3 * np.sin(3 * angle)
+    clear = np.abs(rho - edge) > 1e-3
+    assert clear.sum() > 350
+    assert np.array_equal(point_in_closed_curve(Q, star)[clear], (rho < edge)[clear])
+    square = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    Q = np.array([[0.5, 0.0], [0.5, 0.5], [1.5, 0.5], [-0.5, 1.0], [0.5, 1.0], [0.5, -0.1]])
+    assert point_in_closed_curve(Q, square).tolist() == [True, True, False, False, False, False]
+    assert point_in_closed_curve(np.zeros((0, 2)), square).shape == (0,)
