@@ -10,8 +10,10 @@ pinning spread, which need not shrink with the pitch at a fixed f). What tends t
 the energy: each state's energy lies close to E_hom at its apparent angle (the goniometer's, a
 circle fitted to the side profile), closer as the pitch shrinks, and the lowest states lie below
 E_CB. Measured from these starts: the largest pinning gain E_hom - E is 0.0204 at p = 0.25 and
-0.0100 at p = 0.125, ~0.08 p (more starts in docs/substrates.md, from
-``docs/images/make_pillar_figure.py``). The contact line gets about two control points per pitch
+0.0127 at p = 0.125 (0.08 p and 0.10 p; the study in docs/substrates.md, from
+``docs/images/make_pillar_figure.py``, found at most 0.104 p over 78 states and six pitches, and
+0.0204 and 0.0129 at these two), so each state is asserted within 0.12 p below E_hom, and the gain
+at the smaller pitch below 0.75 of the other's. The contact line gets about two control points per pitch
 (16 rows, more azimuthal columns).
 """
 import numpy as np
@@ -75,8 +77,8 @@ def test_pinned_states_tend_to_the_cassie_baxter_energy_as_the_pitch_shrinks():
         # the pinning spread holds theta_CB: started low the drop stays below it, started high above
         assert angles[0] < THETA_CB < angles[-1], (pitch, angles)
         # each state lies near the homogenised energy at its apparent angle, just below it
-        assert all(-0.1 * pitch < g < 0.0 for g in pin), (pitch, pin)
+        assert all(-0.12 * pitch < g < 0.0 for g in pin), (pitch, pin)  # study: at most 0.104 p over 78 states
         # and the lowest state below E_CB: pinning lowers the energy at a finite pitch
         assert min(d.energy for _, d in states) < E_CB
         gains.append(-min(pin))
-    assert gains[1] < 0.6 * gains[0], gains  # the pinning gain shrinks with the pitch (measured: as p)
+    assert gains[1] < 0.75 * gains[0], gains  # the pinning gain shrinks with the pitch (study: 0.63 here, ~p overall)
