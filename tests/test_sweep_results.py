@@ -28,9 +28,12 @@ def check_free_caps(rows):
         assert abs(float(row["base_radius.mean"]) / ref["a"] - 1) < 1e-4
 
 
-# twelve cases, so that the ten left after the first two rows outlast a Ctrl-C's delivery on a loaded machine
-# (with six, the last four could finish first and the run end with status 0)
-TWELVE_CASES = {**SIX_CASES, "vary": {"volume": [0.5, 1.0, 1.5, 2.0, 3.0, 4.0], "young_angle": [60, 115]}}
+# enough cases that those left after the first two rows outlast a Ctrl-C's delivery on a loaded
+# machine: with six (and once with twelve, at load 3 on two cores) the last ones finished first and
+# the run ended with status 0; a case takes about 0.1 s, so 34 left keep two workers busy ~2 s
+MANY_CASES = {**SIX_CASES, "vary": {"volume": [0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0],
+                                    "young_angle": [60, 80, 100, 115]}}
+N_MANY = 36
 
 
 def data_lines(path):
@@ -38,7 +41,7 @@ def data_lines(path):
 
 
 def test_resume_after_an_interrupted_run(tmp_path):
-    spec = write_spec(tmp_path, TWELVE_CASES)
+    spec = write_spec(tmp_path, MANY_CASES)
     out = tmp_path / "results.csv"
     pytest.importorskip("dask.distributed")
     proc = subprocess.Popen([sys.executable, "-m", "engine", "sweep", str(spec), "--out", str(out), "--workers", "2"],
@@ -51,7 +54,7 @@ def test_resume_after_an_interrupted_run(tmp_path):
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 3, stderr
     before = data_lines(out)
-    assert 2 <= len(before) < 12, "the run was to be interrupted part way"
+    assert 2 <= len(before) < N_MANY, "the run was to be interrupted part way"
     assert stderr.strip().splitlines()[-1].endswith("run again with --resume to go on")
     assert "Traceback" not in stderr  # the workers leave Ctrl-C to the sweep
 
@@ -61,13 +64,13 @@ def test_resume_after_an_interrupted_run(tmp_path):
     resumed = engine("sweep", spec, "--out", out, "--workers", "0", "--resume", "--json", cwd=tmp_path)
     assert resumed.returncode == 0, resumed.stderr
     report = json.loads(resumed.stdout.strip().splitlines()[-1])
-    assert (report["skipped"], report["ran"]) == (len(before), 12 - len(before))
+    assert (report["skipped"], report["ran"]) == (len(before), N_MANY - len(before))
     after = data_lines(out)
     assert after[:len(before)] == before  # the rows already there are kept as they were
     rows = read_rows(out)
-    assert sorted(int(r["case"]) for r in rows) == list(range(12))
+    assert sorted(int(r["case"]) for r in rows) == list(range(N_MANY))
     check_free_caps(rows)
-    assert run_sweep(parse_spec(TWELVE_CASES), out, workers=0, resume=True).ran == 0
+    assert run_sweep(parse_spec(MANY_CASES), out, workers=0, resume=True).ran == 0
 
 
 def test_a_half_written_last_line_is_run_again(tmp_path):
