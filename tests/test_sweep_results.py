@@ -52,7 +52,8 @@ def test_resume_after_an_interrupted_run(tmp_path):
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C at a terminal: the sweep and its Dask workers get it
     stdout, stderr = proc.communicate(timeout=120)
-    assert proc.returncode == 3, (f"status {proc.returncode} with {len(data_lines(out))} of {N_MANY} rows written", stderr)
+    written = f"status {proc.returncode} with {len(data_lines(out))} of {N_MANY} rows written"
+    assert proc.returncode == 3, (written, stderr)
     before = data_lines(out)
     assert 2 <= len(before) < N_MANY, "the run was to be interrupted part way"
     assert stderr.strip().splitlines()[-1].endswith("run again with --resume to go on")
