@@ -77,8 +77,8 @@ def test_pinned_states_tend_to_the_cassie_baxter_energy_as_the_pitch_shrinks():
         # the pinning spread holds theta_CB: started low the drop stays below it, started high above
         assert angles[0] < THETA_CB < angles[-1], (pitch, angles)
         # each state lies near the homogenised energy at its apparent angle, just below it
-        assert all(-0.12 * pitch < g < 0.0 for g in pin), (pitch, pin)  # study: at most 0.104 p over 78 states
+        assert all(-0.12 * pitch < g < 0.0 for g in pin), (pitch, pin)  # study: <= 0.104 p
         # and the lowest state below E_CB: pinning lowers the energy at a finite pitch
         assert min(d.energy for _, d in states) < E_CB
         gains.append(-min(pin))
-    assert gains[1] < 0.75 * gains[0], gains  # the pinning gain shrinks with the pitch (study: 0.63 here, ~p overall)
+    assert gains[1] < 0.75 * gains[0], gains  # the gain shrinks with p (study: 0.63)
