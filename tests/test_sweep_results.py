@@ -36,6 +36,14 @@ MANY_CASES = {**SIX_CASES, "vary": {"volume": [0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.
 N_MANY = 36
 
 
+def _as_at_a_terminal():
+    """In the sweep's process before it starts: SIGINT handled and unblocked, as a shell starts a
+    command, whatever this test process inherited or set (an ignored or blocked SIGINT is inherited
+    across exec, and the sweep would then run to its end with status 0)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGINT])
+
+
 def data_lines(path):
     return path.read_text().splitlines()[1:] if path.exists() else []
 
@@ -46,13 +54,16 @@ def test_resume_after_an_interrupted_run(tmp_path):
     pytest.importorskip("dask.distributed")
     proc = subprocess.Popen([sys.executable, "-m", "engine", "sweep", str(spec), "--out", str(out), "--workers", "2"],
                             cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(ROOT)}, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=_as_at_a_terminal)
     deadline = time.monotonic() + 180
     while len(data_lines(out)) < 2 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C at a terminal: the sweep and its Dask workers get it
     stdout, stderr = proc.communicate(timeout=120)
-    written = f"status {proc.returncode} with {len(data_lines(out))} of {N_MANY} rows written"
+    written = (f"status {proc.returncode}, {len(data_lines(out))} of {N_MANY} rows written; this process: "
+               f"SIGINT {signal.getsignal(signal.SIGINT)}, "
+               f"blocked {signal.pthread_sigmask(signal.SIG_BLOCK, [])}")
     assert proc.returncode == 3, (written, stderr)
     before = data_lines(out)
     assert 2 <= len(before) < N_MANY, "the run was to be interrupted part way"
