@@ -6,11 +6,14 @@ theorem into the contact curve's part and the region boundaries' part (``substra
 - the contact curve C(v) = sum_l N_l(v) P_l (the last control row; a polynomial per knot span)
   is cut where it crosses a region boundary: sign changes of the boundary's level function
   (n . (C - a) for a segment, |C - c|^2 - r^2 for a circle) between 16 samples per knot span,
-  refined by bracketed Newton to rounding. Two crossings closer than a sixteenth of a span (a
+  refined by bracketed Halley steps to rounding. Two crossings closer than a sixteenth of a span (a
   boundary grazing the line) can be missed: the error is the sliver between them.
 - between cuts f is constant and x y' has degree 2p - 1: p Gauss-Legendre points per piece are exact.
 - the gradient is the boundary integral -closed integral f(C) N_l (y', -x') dv on the same pieces
   (Reynolds transport: the moving cuts contribute nothing), so it is exact too.
+
+f is queried once per evaluation (the curve pieces' midpoints and both sides of the edge pieces
+together): a query walks every patch, and an evaluation costs about a millisecond in all.
 """
 from __future__ import annotations
 
@@ -18,11 +21,12 @@ import numpy as np
 
 from ..nurbs.basis import basis_matrices
 from ..nurbs.quadrature import span_breaks
-from ..substrate.clipping import (circle_levels, circle_position, collect_edges, edge_sum, mutual_splits,
-                                  segment_levels, segment_position)
+from ..substrate.clipping import (circle_levels, circle_position, collect_edges, edge_pieces, mutual_splits,
+                                  segment_levels)
 
 SAMPLES_PER_SPAN = 16
-_NEWTON = 12
+_REFINE = 12      # bracketed Halley steps at most (cubic convergence: 2-3 from the regula falsi start)
+_CONVERGED = 1e-10  # a step this small (in span fractions) leaves an error below 1e-25 after it
 
 
 def _horner(coef: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -58,72 +62,67 @@ class SharpWetting:
         self.power = np.einsum("ik,skn->sin", vinv, values).reshape(-1, self.nv)  # (S (p + 1), nv)
         x, w = np.polynomial.legendre.leggauss(max(self.p, 2))
         self.gx, self.gw = 0.5 * (x + 1.0), 0.5 * w
+        self._exponents = np.arange(p + 1)
         self._edge_cache = None
 
     def _basis(self, v: np.ndarray, order: int) -> np.ndarray:
         return basis_matrices(self.p, self.knots, np.clip(v, self.lo, self.hi), order, fold=self.nv)
 
-    def _local(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Span index, local parameter s in [0, 1] and span length of parameters v (inside the domain)."""
-        span = np.clip(np.searchsorted(self.breaks, v, side="right") - 1, 0, len(self.breaks) - 2)
-        h = self.breaks[span + 1] - self.breaks[span]
-        return span, (v - self.breaks[span]) / h, h
-
-    def _power_basis(self, span: np.ndarray, s: np.ndarray) -> np.ndarray:
-        """Basis values (1, q, nv) at local parameters s of spans ``span`` from the spans' power
-        forms (cheaper than the general evaluation): what the gradient needs."""
-        powers = s[:, None] ** np.arange(self.p + 1)
-        R = self.power.reshape(-1, self.p + 1, self.nv)[span]  # (q, p + 1, nv)
-        return np.einsum("qi,qin->qn", powers, R)[None]
-
     def integral(self, line: np.ndarray, patches: tuple, f) -> tuple[float, tuple]:
         """(integral of f over the base, gradient data (B (1, q, nv): the basis values, w f (q,), tangents (q, 2))).
 
         ``line``: the contact row of control points (nv, 3); ``f(x, y)``: cos(theta), vectorised.
+        f is queried once: at the curve pieces' midpoints and on both sides of the edge pieces.
         """
         L = line[:, :2]
         Cs = self.Bs @ L
         coef = (self.power @ L).reshape(-1, self.p + 1, 2)  # every span's power form (S, p + 1, 2)
-        lo, hi = Cs.min(axis=0), Cs.max(axis=0)
+        lo, hi = L.min(axis=0), L.max(axis=0)  # the control polygon's box holds the curve (convex hull)
         size = float(max(hi - lo))
-        edges, mutual = self._edges(patches, lo, hi, size)
-        cuts_v = np.zeros(0)
-        seg_cuts, circ_cuts = ([list(t) for t in mutual[0]], [list(t) for t in mutual[1]])
-        if not edges.empty:
-            cuts_v = []
-            for kind in ("segment", "circle"):
-                v, which, P = self._crossings(coef, Cs, edges, kind)
-                if not len(v):
-                    continue
-                if kind == "segment":
-                    t = segment_position(edges, which, P)
-                    ok = (t >= 0.0) & (t <= 1.0)
-                    for i, ti in zip(which[ok], t[ok]):
-                        seg_cuts[i].append(ti)
-                else:
-                    ok = np.ones(len(v), bool)
-                    for j, phi in zip(which, circle_position(edges, which, P)):
-                        circ_cuts[j].append(phi)
-                cuts_v.append(v[ok])
-            cuts_v = np.concatenate(cuts_v) if cuts_v else np.zeros(0)
-        ends = np.unique(np.concatenate([self.breaks, cuts_v])) if len(cuts_v) else self.breaks
+        edges, (seg_mutual, circ_mutual) = self._edges(patches, lo, hi, size)
+        cuts_v = []
+        seg_cuts, circ_cuts = seg_mutual, circ_mutual
+        if len(edges.segments):
+            v, which, t = self._crossings(coef, Cs, edges, "segment")
+            ok = (t >= 0.0) & (t <= 1.0)
+            seg_cuts = (np.concatenate([seg_mutual[0], which[ok]]), np.concatenate([seg_mutual[1], t[ok]]))
+            cuts_v.append(v[ok])
+        if len(edges.circles):
+            v, which, phi = self._crossings(coef, Cs, edges, "circle")
+            circ_cuts = (np.concatenate([circ_mutual[0], which]), np.concatenate([circ_mutual[1], phi]))
+            cuts_v.append(v)
+        ends = np.unique(np.concatenate([self.breaks] + cuts_v)) if cuts_v else self.breaks
         a, b = ends[:-1], ends[1:]
         keep = b - a > 1e-15 * (self.hi - self.lo)
         a, b = a[keep], b[keep]
-        nodes = (a[:, None] + (b - a)[:, None] * self.gx).ravel()
-        weights = ((b - a)[:, None] * self.gw).ravel()
-        # the pieces' midpoints (where f is read) and the Gauss nodes in one pass over the power forms
-        span, s, h = self._local(np.concatenate([0.5 * (a + b), nodes]))
-        C, T = _horner(coef[span], s)  # the curve from its spans' power forms, not from B
+        g = len(self.gx)
+        mid = 0.5 * (a + b)
+        span = np.clip(np.searchsorted(self.breaks, mid, side="right") - 1, 0, len(self.breaks) - 2)
+        h = self.breaks[span + 1] - self.breaks[span]
+        nodes = a[:, None] + (b - a)[:, None] * self.gx
+        s = np.concatenate([mid, nodes.ravel()])
+        span, h = np.concatenate([span, np.repeat(span, g)]), np.concatenate([h, np.repeat(h, g)])
+        s = (s - self.breaks[span]) / h  # every piece lies in one span: its midpoint's
+        powers = s[:, None] ** self._exponents  # (q, p + 1): the curve, its tangent and the basis from them
+        local = coef[span]
+        C = np.einsum("qi,qik->qk", powers, local)  # the curve from its spans' power forms, not from B
+        T = np.einsum("qi,qik->qk", powers[:, :-1] * self._exponents[1:], local[:, 1:])
         k = len(a)
-        fm = np.asarray(f(C[:k, 0], C[:k, 1]), float)
-        span, s, h, C, T = span[k:], s[k:], h[k:], C[k:], T[k:]
-        B = self._power_basis(span, s)
+        if edges.empty:
+            pieces = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
+        else:
+            pieces = edge_pieces(edges, seg_cuts, circ_cuts, Cs, max(size, 1e-300))
+        emid, left, xdy = pieces
+        e = len(emid)
+        values = np.asarray(f(*np.concatenate([C[:k], emid + left, emid - left]).T), float)
+        fm = values[:k]
+        span, h, C, T = span[k:], h[k:], C[k:], T[k:]
+        B = np.einsum("qi,qin->qn", powers[k:], self.power.reshape(-1, self.p + 1, self.nv)[span])[None]
         T /= h[:, None]
-        wf = weights * np.repeat(fm, len(self.gx))
+        wf = ((b - a)[:, None] * (self.gw * fm[:, None])).ravel()
         total = float(np.sum(wf * C[:, 0] * T[:, 1]))
-        if not edges.empty:
-            total += edge_sum(edges, seg_cuts, circ_cuts, f, Cs, max(size, 1e-300))
+        if e:
+            total += float(np.sum((values[k:k + e] - values[k + e:]) * xdy))
         return total, (B, wf, T)
 
     def _edges(self, patches: tuple, lo: np.ndarray, hi: np.ndarray, size: float):
@@ -141,51 +140,61 @@ class SharpWetting:
         return edges, mutual
 
     def _crossings(self, power: np.ndarray, Cs: np.ndarray, edges, kind: str):
-        """Parameters v where C crosses the edges' lines or circles, which edge, and the points.
+        """Parameters v where C crosses the edges' lines or circles, which edge, and where along it
+        (the parameter t in [0, 1] of a segment, which may fall outside it; the angle of a circle).
 
-        Each crossing is bracketed by two samples and polished by Newton (bisection when a step
-        leaves the bracket) on the span's power form, C(s) = sum_i c_i s^i, s in [0, 1].
+        Each crossing is bracketed by two samples and polished by Halley's method (bisection when a
+        step leaves the bracket) on the level's polynomial along the span, s in [0, 1].
         """
-        empty = np.zeros(0), np.zeros(0, int), np.zeros((0, 2))
-        if kind == "segment":
-            if not len(edges.segments):
-                return empty
-            g = segment_levels(edges, Cs)
-        else:
-            if not len(edges.circles):
-                return empty
-            g = circle_levels(edges, Cs)
-        nxt = np.roll(g, -1, axis=1)
-        which, k = np.nonzero((g > 0) != (nxt > 0))
+        g = segment_levels(edges, Cs) if kind == "segment" else circle_levels(edges, Cs)
+        above = g > 0
+        change = np.empty_like(above)
+        np.not_equal(above[:, :-1], above[:, 1:], out=change[:, :-1])
+        np.not_equal(above[:, -1], above[:, 0], out=change[:, -1])
+        which, k = np.nonzero(change)
         if not len(which):
-            return empty
-        coef = power[k // SAMPLES_PER_SPAN]  # (q, p + 1, 2)
+            return np.zeros(0), np.zeros(0, int), np.zeros(0)
+        span = k // SAMPLES_PER_SPAN
+        coef = power[span]  # (q, p + 1, 2)
         level = self._level_polynomials(edges, kind, which, coef)  # g(s) of each crossing's span
         a = (k % SAMPLES_PER_SPAN) / SAMPLES_PER_SPAN
         b = a + 1.0 / SAMPLES_PER_SPAN
-        ga, gb = g[which, k], nxt[which, k]
+        ga, gb = g[which, k], g[which, (k + 1) % g.shape[1]]
+        positive = ga > 0  # the sign at a; the bracket's ends keep their signs
         s = np.clip(a + (b - a) * ga / np.where(ga - gb == 0, 1.0, ga - gb), a, b)  # regula falsi start
-        for _ in range(_NEWTON):
-            gv, dg = _horner_scalar(level, s)
-            same = (gv > 0) == (ga > 0)
-            a, b, ga = np.where(same, s, a), np.where(same, b, s), np.where(same, gv, ga)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                newton = s - gv / dg
-            ok = np.isfinite(newton) & (newton >= a) & (newton <= b)
-            s_new = np.where(ok, newton, 0.5 * (a + b))
-            done = np.all(np.abs(s_new - s) <= 1e-14)
-            s = s_new
-            if done:
-                break
-        span = k // SAMPLES_PER_SPAN
+        degree = level.shape[1] - 1
+        exponents = np.arange(degree + 1)
+        d1 = level[:, 1:] * exponents[1:]  # g' and g'' as polynomials
+        d2 = d1[:, 1:] * exponents[1:-1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for _ in range(_REFINE):
+                powers = s[:, None] ** exponents
+                gv = np.einsum("qi,qi->q", level, powers)
+                dg = np.einsum("qi,qi->q", d1, powers[:, :-1])
+                ddg = np.einsum("qi,qi->q", d2, powers[:, :-2])
+                same = (gv > 0) == positive
+                a, b = np.where(same, s, a), np.where(same, b, s)
+                halley = s - 2.0 * gv * dg / (2.0 * dg * dg - gv * ddg)
+                s_new = np.where((halley >= a) & (halley <= b), halley, 0.5 * (a + b))  # NaN, inf: bisect
+                step = np.abs(s_new - s).max()
+                s = s_new
+                if step <= _CONVERGED:
+                    break
         v = self.breaks[span] + s * (self.breaks[span + 1] - self.breaks[span])
-        return v, which, _horner(coef, s)[0]
+        if kind == "segment":  # t = (C(s) - a) . d / |d|^2, a polynomial in s too
+            S = edges.segments[which]
+            d = S[:, 2:] - S[:, :2]
+            dd = np.einsum("qk,qk->q", d, d)[:, None]
+            along = np.einsum("qik,qk->qi", coef, d / dd)
+            along[:, 0] -= np.einsum("qk,qk->q", S[:, :2], d / dd)
+            return v, which, np.einsum("qi,qi->q", along, s[:, None] ** np.arange(along.shape[1]))
+        return v, which, circle_position(edges, which, _horner(coef, s)[0])
 
     @staticmethod
     def _level_polynomials(edges, kind, which, coef: np.ndarray) -> np.ndarray:
         """The level function along each crossing's span as a polynomial in s (q, degree + 1),
         lowest power first: n . (C(s) - a) (degree p) for a segment, |C(s) - c|^2 - r^2 (degree 2p)
-        for a circle; the Newton iteration then evaluates one scalar polynomial per crossing."""
+        for a circle; the refinement then evaluates one scalar polynomial per crossing."""
         if kind == "segment":
             S = edges.segments[which]
             d = S[:, 2:] - S[:, :2]
@@ -203,16 +212,6 @@ class SharpWetting:
             level[:, i:i + p + 1] += square[:, i]
         level[:, 0] -= K[:, 2] ** 2
         return level
-
-
-def _horner_scalar(coef: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """g(s) and g'(s) (q,) of polynomials coef (q, degree + 1) (lowest power first) at s (q,)."""
-    g = coef[:, -1].copy()
-    dg = np.zeros_like(g)
-    for i in range(coef.shape[1] - 2, -1, -1):
-        dg = dg * s + g
-        g = g * s + coef[:, i]
-    return g, dg
 
 
 def tangent_plane_angles(C: np.ndarray, su: np.ndarray, sv: np.ndarray, topography) -> np.ndarray:

@@ -12,7 +12,7 @@ the values on its sides may change), and ``f_left``/``f_right`` are the values o
 boundary painted over contributes nothing). Along C, f is constant between consecutive
 crossings, so a Gauss-Legendre rule per sub-interval integrates the polynomial x y' exactly;
 integral_e x dy of a segment or a circular arc is a closed form. This module holds the boundary
-geometry: the edges in a box, their crossings with a sampled curve, and the edge sum.
+geometry: the edges in a box, their levels along a sampled curve, and the pieces of the edge sum.
 """
 from __future__ import annotations
 
@@ -127,25 +127,17 @@ def circle_levels(edges: Edges, C: np.ndarray) -> np.ndarray:
     return dx * dx + dy * dy - (K[:, 2] ** 2)[:, None]
 
 
-def segment_position(edges: Edges, which: np.ndarray, P: np.ndarray) -> np.ndarray:
-    """Parameter t in [0, 1] along segment ``which`` of points P (k, 2)."""
-    S = edges.segments[which]
-    d = S[:, 2:] - S[:, :2]
-    return np.sum((P - S[:, :2]) * d, axis=1) / np.sum(d * d, axis=1)
-
-
 def circle_position(edges: Edges, which: np.ndarray, P: np.ndarray) -> np.ndarray:
     """Polar angle in [0, 2 pi) of points P around circle ``which``'s centre."""
     K = edges.circles[which]
     return np.mod(np.arctan2(P[:, 1] - K[:, 1], P[:, 0] - K[:, 0]), 2 * np.pi)
 
 
-def mutual_splits(edges: Edges) -> tuple[list, list]:
+def mutual_splits(edges: Edges) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
     """Where the boundaries cross each other (between different patches, and within a patch whose
-    own edges cross): per segment its parameters t, per circle its angles, as lists of arrays."""
+    own edges cross): ((segment rows, parameters t), (circle rows, angles)), flat arrays."""
     S, K = edges.segments, edges.circles
-    seg_t = [[] for _ in range(len(S))]
-    circ_phi = [[] for _ in range(len(K))]
+    seg_rows, seg_t, circ_rows, circ_phi = [], [], [], []
     so, co, cross = edges.segment_owner, edges.circle_owner, edges.crossing_owners
     if len(S) > 1:
         i, j = np.triu_indices(len(S), 1)
@@ -161,9 +153,8 @@ def mutual_splits(edges: Edges) -> tuple[list, list]:
                 t = (w[:, 0] * db[:, 1] - w[:, 1] * db[:, 0]) / den
                 s = (w[:, 0] * da[:, 1] - w[:, 1] * da[:, 0]) / den
             hit = ok & (t > 0) & (t < 1) & (s > 0) & (s < 1)
-            for k in np.flatnonzero(hit):
-                seg_t[i[k]].append(t[k])
-                seg_t[j[k]].append(s[k])
+            seg_rows += [i[hit], j[hit]]
+            seg_t += [t[hit], s[hit]]
     if len(S) and len(K):
         i, j = np.meshgrid(np.arange(len(S)), np.arange(len(K)), indexing="ij")
         i, j = i.ravel(), j.ravel()
@@ -177,10 +168,11 @@ def mutual_splits(edges: Edges) -> tuple[list, list]:
             with np.errstate(invalid="ignore"):
                 t = (-B + sign * np.sqrt(np.maximum(disc, 0))) / (2 * A)
             hit = (disc > 0) & (t > 0) & (t < 1)
-            for k in np.flatnonzero(hit):
-                seg_t[i[k]].append(t[k])
-                P = a[k] + t[k] * d[k]
-                circ_phi[j[k]].append(float(np.mod(np.arctan2(P[1] - K[j[k], 1], P[0] - K[j[k], 0]), 2 * np.pi)))
+            P = a[hit] + t[hit, None] * d[hit]
+            seg_rows.append(i[hit])
+            seg_t.append(t[hit])
+            circ_rows.append(j[hit])
+            circ_phi.append(np.mod(np.arctan2(P[:, 1] - K[j[hit], 1], P[:, 0] - K[j[hit], 0]), 2 * np.pi))
     if len(K) > 1:
         i, j = np.triu_indices(len(K), 1)
         keep = co[i] != co[j]
@@ -194,9 +186,17 @@ def mutual_splits(edges: Edges) -> tuple[list, list]:
             mx, my = x0 + along * (x1 - x0) / dist, y0 + along * (y1 - y0) / dist
             for sgn in (-1, 1):
                 px, py = mx + sgn * h * (y1 - y0) / dist, my - sgn * h * (x1 - x0) / dist
-                circ_phi[a].append(float(np.mod(np.arctan2(py - y0, px - x0), 2 * np.pi)))
-                circ_phi[b].append(float(np.mod(np.arctan2(py - y1, px - x1), 2 * np.pi)))
-    return seg_t, circ_phi
+                circ_rows += [np.array([a]), np.array([b])]
+                circ_phi += [np.array([np.mod(np.arctan2(py - y0, px - x0), 2 * np.pi)]),
+                             np.array([np.mod(np.arctan2(py - y1, px - x1), 2 * np.pi)])]
+    return _flat(seg_rows, seg_t), _flat(circ_rows, circ_phi)
+
+
+def _flat(rows: list, values: list) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, values) lists of arrays as two flat arrays (int, float)."""
+    if not rows:
+        return np.zeros(0, int), np.zeros(0)
+    return np.concatenate(rows).astype(int), np.concatenate(values).astype(float)
 
 
 def point_in_closed_curve(Q: np.ndarray, polygon: np.ndarray) -> np.ndarray:
@@ -216,61 +216,60 @@ def point_in_closed_curve(Q: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     return (np.bincount(q[Q[q, 0] < xc], minlength=len(Q)) % 2) == 1
 
 
-def edge_sum(edges: Edges, seg_cuts: list, circ_cuts: list, f, polygon: np.ndarray, scale: float) -> float:
-    """sum over boundary pieces inside the curve (sampled as ``polygon``) of (f_left - f_right) * integral x dy.
+def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.ndarray,
+                scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The boundary pieces inside the curve (sampled as ``polygon``), for the edge sum
+    sum (f_left - f_right) * integral x dy: each piece's midpoint (k, 2), the offset to its left
+    side (k, 2; 1e-9 of ``scale``, the base's size) where f_left is read (f_right at minus it),
+    and its integral of x dy (k,).
 
-    ``seg_cuts[i]``: parameters where segment i is cut; ``circ_cuts[j]``: angles where circle j is cut.
-    ``f(x, y)``: the piecewise-constant function (vectorised). ``scale``: the base's size (offsets).
+    ``seg_cuts``: (rows, t), the parameters where segments are cut; ``circ_cuts``: (rows, angles)
+    where circles are cut (flat arrays, any order, repeats allowed).
     """
     eps = 1e-9 * scale
-    total = 0.0
     S, K = edges.segments, edges.circles
+    mids, lefts, xdys = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)]
     if len(S):
-        rows, lo, hi = [], [], []
-        for i, cuts in enumerate(seg_cuts):
-            t = np.unique(np.clip(np.concatenate([[0.0, 1.0], np.asarray(cuts, float)]), 0.0, 1.0))
-            rows.append(np.full(len(t) - 1, i))
-            lo.append(t[:-1])
-            hi.append(t[1:])
-        rows, lo, hi = np.concatenate(rows), np.concatenate(lo), np.concatenate(hi)
+        n = len(S)
+        rows = np.concatenate([np.arange(n), np.arange(n), seg_cuts[0]])
+        t = np.concatenate([np.zeros(n), np.ones(n), np.clip(seg_cuts[1], 0.0, 1.0)])
+        order = np.lexsort((t, rows))
+        rows, t = rows[order], t[order]
+        piece = (rows[1:] == rows[:-1]) & (t[1:] > t[:-1])
+        rows, lo, hi = rows[:-1][piece], t[:-1][piece], t[1:][piece]
         a, d = S[rows, :2], S[rows, 2:] - S[rows, :2]
         p0, p1 = a + lo[:, None] * d, a + hi[:, None] * d
         mid = 0.5 * (p0 + p1)
         inside = point_in_closed_curve(mid, polygon)
-        if np.any(inside):
-            mid, d, p0, p1 = mid[inside], d[inside], p0[inside], p1[inside]
-            left = np.stack([-d[:, 1], d[:, 0]], axis=1)
-            left *= (eps / np.hypot(left[:, 0], left[:, 1]))[:, None]
-            jump = _jump(f, mid, left)
-            total += float(np.sum(jump * 0.5 * (p0[:, 0] + p1[:, 0]) * (p1[:, 1] - p0[:, 1])))
+        mid, d, p0, p1 = mid[inside], d[inside], p0[inside], p1[inside]
+        left = np.stack([-d[:, 1], d[:, 0]], axis=1)
+        left *= (eps / np.hypot(left[:, 0], left[:, 1]))[:, None]
+        mids.append(mid)
+        lefts.append(left)
+        xdys.append(0.5 * (p0[:, 0] + p1[:, 0]) * (p1[:, 1] - p0[:, 1]))
     if len(K):
-        rows, lo, hi = [], [], []
-        for j, cuts in enumerate(circ_cuts):
-            phi = np.unique(np.mod(np.asarray(cuts, float), 2 * np.pi))
-            if len(phi) == 0:
-                phi = np.array([0.0])
-            rows.append(np.full(len(phi), j))
-            lo.append(phi)
-            hi.append(np.append(phi[1:], phi[0] + 2 * np.pi))
-        rows, lo, hi = np.concatenate(rows), np.concatenate(lo), np.concatenate(hi)
+        uncut = np.setdiff1d(np.arange(len(K)), circ_cuts[0])  # a whole circle: one piece from angle 0
+        rows = np.concatenate([circ_cuts[0], uncut])
+        phi = np.concatenate([np.mod(circ_cuts[1], 2 * np.pi), np.zeros(len(uncut))])
+        order = np.lexsort((phi, rows))
+        rows, phi = rows[order], phi[order]
+        keep = np.ones(len(rows), bool)
+        keep[1:] = (rows[1:] != rows[:-1]) | (phi[1:] > phi[:-1])  # repeated cuts once
+        rows, lo = rows[keep], phi[keep]
+        last = np.append(rows[1:] != rows[:-1], True)  # a circle's last cut closes on its first
+        first = np.flatnonzero(np.append(True, rows[1:] != rows[:-1]))
+        hi = np.append(lo[1:], 0.0)
+        hi[last] = lo[first] + 2 * np.pi
         cx, cy, r = K[rows, 0], K[rows, 1], K[rows, 2]
         m = 0.5 * (lo + hi)
         mid = np.stack([cx + r * np.cos(m), cy + r * np.sin(m)], axis=1)
         inside = point_in_closed_curve(mid, polygon)
-        if np.any(inside):
-            cx, cy, r, lo, hi, m = cx[inside], cy[inside], r[inside], lo[inside], hi[inside], m[inside]
-            inner = np.stack([-np.cos(m), -np.sin(m)], axis=1) * eps  # left of a counter-clockwise circle
-            jump = _jump(f, np.stack([cx + r * np.cos(m), cy + r * np.sin(m)], axis=1), inner)
-            xdy = cx * r * (np.sin(hi) - np.sin(lo)) + r * r * (0.5 * (hi - lo) + 0.25 * (np.sin(2 * hi) - np.sin(2 * lo)))
-            total += float(np.sum(jump * xdy))
-    return total
-
-
-def _jump(f, mid: np.ndarray, left: np.ndarray) -> np.ndarray:
-    """f(mid + left) - f(mid - left) (k,) for points mid and offsets left (k, 2), in one query of f."""
-    side = np.concatenate([mid + left, mid - left])
-    values = np.asarray(f(side[:, 0], side[:, 1]), float)
-    return values[:len(mid)] - values[len(mid):]
+        cx, cy, r, lo, hi, m, mid = (a[inside] for a in (cx, cy, r, lo, hi, m, mid))
+        mids.append(mid)
+        lefts.append(np.stack([-np.cos(m), -np.sin(m)], axis=1) * eps)  # left of a counter-clockwise circle
+        xdys.append(cx * r * (np.sin(hi) - np.sin(lo))
+                    + r * r * (0.5 * (hi - lo) + 0.25 * (np.sin(2 * hi) - np.sin(2 * lo))))
+    return np.concatenate(mids), np.concatenate(lefts), np.concatenate(xdys)
 
 
 def edge_distance(edges: Edges, Q: np.ndarray) -> np.ndarray:

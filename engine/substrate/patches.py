@@ -12,6 +12,7 @@ receding angles (receding <= Young <= advancing).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -146,7 +147,7 @@ class Stripes(Patch):
     offset: float = 0.0
     shape = "stripes"
 
-    @property
+    @cached_property
     def normal(self) -> np.ndarray:
         a = np.radians(self.angle_deg)
         return np.array([-np.sin(a), np.cos(a)])

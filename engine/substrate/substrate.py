@@ -26,11 +26,15 @@ class Wettability:
 
     def angle(self, kind: str, x, y) -> np.ndarray:
         """The angle of ``kind`` (one of ``KINDS``) at (x, y): later patches paint over earlier."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if x.shape != y.shape:
+            x, y = np.broadcast_arrays(x, y)
         out = np.full(x.shape, self.background.get(kind))
         for patch in self.patches:
             inside = patch.contains(x, y)
-            if np.any(inside):
+            if patch.sharp:  # a constant angle (an empty mask assigns nothing)
+                out[inside] = patch.angles.get(kind)
+            elif np.any(inside):
                 out[inside] = patch.angle_field(kind, x[inside], y[inside])
         return out
 
