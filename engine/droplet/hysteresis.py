@@ -120,7 +120,9 @@ class HysteresisRelaxation(Stepper):
         else:
             drop = droplet.with_physics(contact_line="free", wetting_kind=kind)
             mask = None if not np.any(pinned) else pinned
-        self.inner = EquilibriumSolver(drop, max_steps=budget, tol=self.tol, pinned_points=mask, **self.options)
+        previous = getattr(self, "inner", None)
+        self.inner = EquilibriumSolver(drop, max_steps=budget, tol=self.tol, pinned_points=mask,
+                                       caches_from=previous, **self.options)
         self.kind = kind
 
     def _advance(self) -> float:
@@ -159,15 +161,17 @@ class HysteresisRelaxation(Stepper):
         """Resample a partly pinned line's grid (``resample``, as for a free line: the contact
         points slide along the line to equal arc-length steps) once its points drift ``quality``
         of a spacing off their targets, and pin again the new points that lie on an edge where the
-        nearest old one was pinned. Only on edges (``edges_only``): a hysteresis pin holds the
-        point where the previous state left it, which a resample would move. False when not done."""
+        nearest old one was pinned. The quasi-Newton pairs are carried to the new grid (as a free
+        line's are while it travels): restarting them cost the final solve on stripes about a tenth
+        of its steps. Only on edges (``edges_only``): a hysteresis pin holds the point where the
+        previous state left it, which a resample would move. False when not done."""
         from .resample import grid_quality, resample
         pinned = self.released == 0
         if (not self.edges_only or not np.any(pinned) or np.all(pinned) or self.resamples >= _RESAMPLES
                 or grid_quality(self.inner.state, quality) <= quality):
             return False
-        old = self.inner.state
-        new = resample(old)
+        old, memory = self.inner.state, self.inner.lbfgs
+        new, shift = resample(old, shift=True)
         nearest = _nearest_column(old.points[-1], new.points[-1])
         on_edge = _edge_distances(new, new.control_points) < _ON_EDGE_STALLED * self.inner.spacing
         self.resamples += 1
@@ -176,6 +180,8 @@ class HysteresisRelaxation(Stepper):
         self._on_edge = np.zeros_like(self._on_edge)
         self._pins = new.control_points[-1].copy()
         self._start_inner(new.with_physics(contact_line="free", wetting_kind="young"), self.kind)
+        if shift is not None:  # None: the resampled grid has a new lofting
+            self.inner.carry_memory(memory, shift)
         return True
 
     def _release_from_edges(self) -> bool:

@@ -72,12 +72,16 @@ class EquilibriumSolver(Stepper):
     once per grid when the residual first falls below ``_AREA_GRADIENT_CHECK``): it saves the volume
     rule's adjoint pass, 0.9 ms of a 64 x 64 step. Below that floor, or should the residual stop
     falling, the exact gradient takes over; convergence is always decided with it.
+    ``pinned_points``: see :meth:`_pin_points`. ``caches_from``: an earlier solver on the same
+    lofting (a wrapping stepper's previous active set) whose energy model and metric assembler are
+    reused: they depend on the lofting only, and building them costs about two steps.
     """
 
     method = "default"
 
     def __init__(self, droplet: Droplet, max_steps: int = 500, tol: float = 1e-7, memory: int = 10,
-                 points_per_span: int | None = None, pinned_points: np.ndarray | None = None):
+                 points_per_span: int | None = None, pinned_points: np.ndarray | None = None,
+                 caches_from: "EquilibriumSolver | None" = None):
         if droplet.layout == "square" and not droplet.physics.pinned:
             raise ValueError("contact_line: a free contact line needs the polar grid (shape 'cap'); the square "
                              "grid's four corners would stay on the line as singular points")
@@ -94,6 +98,11 @@ class EquilibriumSolver(Stepper):
         self.metric: Metric | None = None
         self._assembler: MetricAssembler | None = None
         self.model: EnergyModel | None = None
+        if (caches_from is not None and caches_from.state.lofter is droplet.lofter
+                and caches_from.points_per_span == points_per_span):
+            # a wrapping stepper's next solve on the same lofting: its energy model and metric assembler
+            # (quadrature grids, basis products, the wetting integral's spans) serve as they are
+            self.model, self._assembler = caches_from.model, caches_from._assembler
         self._evaluated: np.ndarray | None = None
         self._area_gradient = droplet.shape[0] * droplet.shape[1] >= _AREA_GRADIENT_POINTS
         self._recent: list[float] = []  # residuals of the latest steps taken with the area rule's gradient
@@ -182,6 +191,15 @@ class EquilibriumSolver(Stepper):
         self.D = self.dofs.displacement(self.h, self.P.shape)
         self.volume_D = self.model.volume_along(self.D)
         self.rebases += 1
+
+    def carry_memory(self, memory: MetricLBFGS, shift: PointShift) -> None:
+        """Start from another solver's quasi-Newton pairs, carried across a resampling (``shift``)
+        onto these unknowns (zero on this solver's pinned ones)."""
+        if not memory.fits(self.dofs.size):
+            return
+        self.lbfgs = memory.copy()
+        free = self._free if self._free is not None else 1.0
+        self.lbfgs.carried(lambda rows: self._carry(rows, shift) * free, self.metric)
 
     def _carry(self, rows: np.ndarray, shift: PointShift) -> np.ndarray:
         """Vectors on the unknowns (k, size) carried through a resampling: the unknowns that are one
@@ -463,9 +481,13 @@ class EquilibriumSolver(Stepper):
         return self.eval.energy, self.eval.volume
 
     def _contact_angles(self) -> np.ndarray:
-        if self.state.layout == "polar":
-            return self.model.contact_angles(self.P, self.state.physics.topography)
-        return super()._contact_angles()
+        if self.state.layout != "polar":
+            return super()._contact_angles()
+        topography = self.state.physics.topography
+        cached = getattr(self, "_angles", None)  # a wrapping stepper records the same points again
+        if cached is None or cached[0] is not self.P or cached[1] is not topography:
+            self._angles = cached = (self.P, topography, self.model.contact_angles(self.P, topography))
+        return cached[2]
 
 
 class _MaskedMetric:
