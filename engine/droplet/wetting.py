@@ -26,7 +26,8 @@ from ..substrate.clipping import (circle_levels, circle_position, collect_edges,
 
 SAMPLES_PER_SPAN = 16
 _REFINE = 12      # bracketed Halley steps at most (cubic convergence: 2-3 from the regula falsi start)
-_CONVERGED = 1e-10  # a step this small (in span fractions) leaves an error below 1e-25 after it
+_CONVERGED = 1e-10  # a Halley step this small (span fractions) leaves an error ~1e-30 at a simple root
+_ROUNDING = 1e-14   # ... and after a bisection step (a grazing, double root) the bracket must shrink to this
 
 
 def _horner(coef: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -175,18 +176,17 @@ class SharpWetting:
                 same = (gv > 0) == positive
                 a, b = np.where(same, s, a), np.where(same, b, s)
                 halley = s - 2.0 * gv * dg / (2.0 * dg * dg - gv * ddg)
-                s_new = np.where((halley >= a) & (halley <= b), halley, 0.5 * (a + b))  # NaN, inf: bisect
+                inside = (halley >= a) & (halley <= b)  # False for NaN and inf too: bisect
+                s_new = np.where(inside, halley, 0.5 * (a + b))
                 step = np.abs(s_new - s).max()
                 s = s_new
-                if step <= _CONVERGED:
+                if step <= (_CONVERGED if inside.all() else _ROUNDING):  # a bisection's step is its error
                     break
         v = self.breaks[span] + s * (self.breaks[span + 1] - self.breaks[span])
         if kind == "segment":  # t = (C(s) - a) . d / |d|^2, a polynomial in s too
             S = edges.segments[which]
             d = S[:, 2:] - S[:, :2]
-            dd = np.einsum("qk,qk->q", d, d)[:, None]
-            along = np.einsum("qik,qk->qi", coef, d / dd)
-            along[:, 0] -= np.einsum("qk,qk->q", S[:, :2], d / dd)
+            along = _projection(coef, S[:, :2], d / np.einsum("qk,qk->q", d, d)[:, None])
             return v, which, np.einsum("qi,qi->q", along, s[:, None] ** np.arange(along.shape[1]))
         return v, which, circle_position(edges, which, _horner(coef, s)[0])
 
@@ -198,10 +198,7 @@ class SharpWetting:
         if kind == "segment":
             S = edges.segments[which]
             d = S[:, 2:] - S[:, :2]
-            n = np.stack([-d[:, 1], d[:, 0]], axis=1)
-            level = np.einsum("qik,qk->qi", coef, n)
-            level[:, 0] -= np.sum(n * S[:, :2], axis=1)
-            return level
+            return _projection(coef, S[:, :2], np.stack([-d[:, 1], d[:, 0]], axis=1))
         K = edges.circles[which]
         r = coef.copy()
         r[:, 0] -= K[:, :2]
@@ -212,6 +209,14 @@ class SharpWetting:
             level[:, i:i + p + 1] += square[:, i]
         level[:, 0] -= K[:, 2] ** 2
         return level
+
+
+def _projection(coef: np.ndarray, origin: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """(C(s) - origin) . vector as a polynomial in s (q, p + 1), lowest power first, for power-form
+    curves coef (q, p + 1, 2): a segment's level (vector its normal) or position along it."""
+    out = np.einsum("qik,qk->qi", coef, vector)
+    out[:, 0] -= np.einsum("qk,qk->q", origin, vector)
+    return out
 
 
 def tangent_plane_angles(C: np.ndarray, su: np.ndarray, sv: np.ndarray, topography) -> np.ndarray:
