@@ -231,3 +231,27 @@ def test_hysteresis_on_a_disk_patch():
         assert st["base_radius"]["mean"] == pytest.approx(a, rel=RADIUS), V
         assert st["contact_angle_deg"]["mean"] == pytest.approx(theta, abs=ANGLE), V
     assert [round(st["contact_angle_deg"]["mean"]) for st in proto.states[1:4]] == [70, 103, 126]
+
+
+def test_a_solver_reusing_anothers_caches_steps_as_a_fresh_one():
+    """``caches_from`` (a hysteresis relaxation's next active set on the same lofting) hands over the
+    energy model and metric assembler; the steps must be those of a solver that built its own: the
+    same energies to rounding, on a disk's edge with part of the line pinned (the sharp wetting
+    integral and its edge cache in use). Another lofting builds its own model."""
+    from engine.droplet.solvers.equilibrium import EquilibriumSolver
+    sub = substrate_from_dict({"young_angle": 120, "patches": [
+        {"shape": "disk", "center": [0, 0], "radius": 1, "young_angle": 60}]})
+    drop = spherical_cap(16, volume=3.0, contact_angle=100.0, contact_line="free").with_physics(substrate=sub)
+    pinned = np.zeros(16, dtype=bool)
+    pinned[::4] = True
+    donor = EquilibriumSolver(drop.with_physics(wetting_kind="advancing"), memory=40)
+    for _ in range(6):  # the donor's caches see other shapes first
+        donor.step()
+    fresh = EquilibriumSolver(drop, memory=40, pinned_points=pinned)
+    reused = EquilibriumSolver(drop, memory=40, pinned_points=pinned, caches_from=donor)
+    assert reused.model is donor.model and fresh.model is not donor.model
+    for _ in range(8):
+        a, b = fresh.step(), reused.step()
+        assert b.energy == pytest.approx(a.energy, rel=1e-13, abs=0)
+    other = EquilibriumSolver(drop.reparameterized(), caches_from=donor)
+    assert other.model is not donor.model
