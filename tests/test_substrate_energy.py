@@ -187,3 +187,65 @@ def test_even_odd_test_against_the_curve_it_samples():
     Q = np.array([[0.5, 0.0], [0.5, 0.5], [1.5, 0.5], [-0.5, 1.0], [0.5, 1.0], [0.5, -0.1]])
     assert point_in_closed_curve(Q, square).tolist() == [True, True, False, False, False, False]
     assert point_in_closed_curve(np.zeros((0, 2)), square).shape == (0,)
+
+
+def clipped_by_half_planes(polygon, planes):
+    """Area of a polygon (N, 2) inside the convex region n . x <= c of every (n, c) in ``planes``
+    (Sutherland-Hodgman), by the shoelace formula."""
+    pts = polygon
+    for n, c in planes:
+        if len(pts) < 3:
+            return 0.0
+        q = np.roll(pts, -1, axis=0)
+        a, b = c - pts @ n, c - q @ n
+        out = []
+        for p0, p1, s0, s1 in zip(pts, q, a, b):
+            if s0 >= 0:
+                out.append(p0)
+            if (s0 >= 0) != (s1 >= 0):
+                out.append(p0 + (p1 - p0) * (s0 / (s0 - s1)))
+        pts = np.array(out)
+    if len(pts) < 3:
+        return 0.0
+    x, y = pts[:, 0], pts[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def test_an_edge_grazing_the_line_is_cut_at_both_crossings():
+    """A straight edge that cuts a sliver 1e-6 deep off the base: its two crossings lie 1.4e-3 of
+    the circumference apart, between two of the 16 samples per knot span a sign test would take,
+    in a knot span that a wedge's radial edge also cuts, so that the curve piece beyond the wedge's
+    crossing has its midpoint inside the sliver. Read there, the sliver's angle would stand for the
+    whole piece. Against the areas of the base clipped by each region (exact for convex regions)."""
+    from engine.nurbs.quadrature import span_breaks
+    drop = spherical_cap(32, base_radius=1.0, contact_angle=70.0, contact_line="free")
+    surface = drop.surface
+    breaks = span_breaks(drop.lofter.knots_v, drop.degree)
+    h = breaks[6] - breaks[5]
+    on_line = lambda v: surface.evaluate(np.array([surface.domain_u[1]]), np.array([v]))[0, :2]
+    cut, graze = on_line(breaks[5] + 0.2 * h), on_line(breaks[5] + 0.6 * h)  # the sliver at 0.6 of the span
+    tangent = on_line(breaks[5] + 0.6 * h + 1e-7) - on_line(breaks[5] + 0.6 * h - 1e-7)
+    n = np.array([tangent[1], -tangent[0]]) / np.hypot(*tangent)  # outward normal at the sliver
+    depth = 1e-6
+    level = n @ graze - depth
+    t = np.array([-n[1], n[0]])
+    rect = [level * n + 2 * t, level * n - 2 * t, (level + 2) * n - 2 * t, (level + 2) * n + 2 * t]  # counter-clockwise
+    a0 = np.arctan2(cut[1], cut[0])
+    wedge = [[0.0, 0.0], [3 * np.cos(a0 - 1.0), 3 * np.sin(a0 - 1.0)], [3 * np.cos(a0), 3 * np.sin(a0)]]
+    theta_out, theta_wedge, theta_rect = 110.0, 60.0, 30.0
+    sub = substrate_from_dict({"young_angle": theta_out, "patches": [
+        {"shape": "polygon", "vertices": wedge, "young_angle": theta_wedge},
+        {"shape": "polygon", "vertices": [list(p) for p in rect], "young_angle": theta_rect}]})
+    ev = EnergyModel(drop).evaluate(drop.control_points, drop.physics.with_(substrate=sub), gradient=False)
+    polygon = contact_polygon(drop, 40000)
+    total = 0.5 * float(np.sum(polygon[:, 0] * np.roll(polygon[:, 1], -1) - np.roll(polygon[:, 0], -1) * polygon[:, 1]))
+    sides = lambda pts: [(np.array([q[1] - p[1], p[0] - q[0]]), np.array([q[1] - p[1], p[0] - q[0]]) @ p)
+                         for p, q in zip(pts, pts[1:] + pts[:1])]  # counter-clockwise vertices: inside on the left
+    in_wedge = clipped_by_half_planes(polygon, sides([np.array(p) for p in wedge]))
+    in_rect = clipped_by_half_planes(polygon, sides(rect))
+    assert in_wedge > 0.3 and 0.0 < in_rect < 1e-8  # a sliver: (4 / 3) of its chord times its depth
+    cos = lambda deg: np.cos(np.radians(deg))
+    ref = cos(theta_out) * total + (cos(theta_wedge) - cos(theta_out)) * in_wedge
+    ref += (cos(theta_rect) - cos(theta_out)) * in_rect
+    # a missed pair of crossings gives the piece from the wedge's edge onwards 30 deg: ~0.05 off
+    assert -ev.wetting_term == pytest.approx(ref, abs=1e-7)

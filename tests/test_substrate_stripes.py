@@ -113,6 +113,33 @@ def test_drop_on_a_stripe_has_the_channel_cross_section_in_its_middle(grid, arc_
     assert abs(m["pressure"] / m["corrected_pressure"] - 1) < pressure_tol
 
 
+def test_a_drop_too_wide_for_its_stripe_meets_the_background_beside_it():
+    """V = 1.4 on a stripe of width 0.6 at 40 deg in 110 deg (period 2), from the 90-degree cap on
+    32 x 32. Too wide for the stripe, the drop's flanks pass onto the background and meet it at
+    110 deg while its ends rest on the stripe at 40 deg. The flanks run close beside the edges: a
+    crossing test by signs at 16 samples per knot span missed pairs of crossings a sliver apart,
+    gave whole pieces of the line the stripe's angle, and the relaxation settled into that error
+    (3e-3 of the energy too low) and stalled there. Against the areas of the base on and off the
+    stripe, clipped from a fine polygon of the contact line (exact for a band)."""
+    from test_substrate_energy import clipped_area, contact_polygon
+    from engine.droplet.energy import EnergyModel
+    sub = substrate_from_dict({"young_angle": 110, "patches": [
+        {"shape": "stripes", "width": 0.6, "period": 2.0, "young_angle": 40}]})
+    drop = spherical_cap(32, volume=1.4, contact_angle=90.0, contact_line="free", young_angle=90.0)
+    solver = make_relaxation(drop.with_physics(substrate=sub)).run()
+    assert solver.converged, solver.message
+    state, P = solver.state, solver.inner.P
+    wetting = -EnergyModel(state).evaluate(P, state.physics, gradient=False).wetting_term
+    polygon = contact_polygon(state, 40000)
+    base = 0.5 * float(np.sum(polygon[:, 0] * np.roll(polygon[:, 1], -1) - np.roll(polygon[:, 0], -1) * polygon[:, 1]))
+    band = clipped_area(polygon, -10.0, 10.0, -0.3, 0.3)
+    assert np.ptp(polygon[:, 1]) > 0.6 + 0.2  # wider than the stripe
+    ref = np.cos(np.radians(40)) * band + np.cos(np.radians(110)) * (base - band)
+    assert wetting == pytest.approx(ref, abs=1e-7)
+    angles = solver.diagnostics.contact_angle_deg
+    assert abs(angles["max"] - 110) < 2.5 and abs(angles["min"] - 40) < 2.5
+
+
 if __name__ == "__main__":
     print("| grid | steps | aspect | edge angle (deg) | arc deviation / h | area / channel area | kappa_along "
           "| pressure | 2 sin(theta)/w + kappa_along | Young-Laplace rms | energy |")

@@ -4,10 +4,14 @@ integral over the base of f = cos(theta(x, y)) for piecewise-constant theta, spl
 theorem into the contact curve's part and the region boundaries' part (``substrate.clipping``):
 
 - the contact curve C(v) = sum_l N_l(v) P_l (the last control row; a polynomial per knot span)
-  is cut where it crosses a region boundary: sign changes of the boundary's level function
-  (n . (C - a) for a segment, |C - c|^2 - r^2 for a circle) between 16 samples per knot span,
-  refined by bracketed Halley steps to rounding. Two crossings closer than a sixteenth of a span (a
-  boundary grazing the line) can be missed: the error is the sliver between them.
+  is cut where it crosses a region boundary: the roots of the boundary's level function along each
+  span (n . (C - a) for a segment, |C - c|^2 - r^2 for a circle, polynomials in the span's
+  parameter), each bracketed alone by Bernstein subdivision and refined by bracketed Halley steps
+  to rounding. However close two crossings lie (a line grazing an edge), both are found: a missed
+  pair would hand a whole piece of the curve, and of the edge, the other side's angle.
+- which pieces of a boundary lie inside the base follows from the crossings' directions (the
+  boundary enters the base where the curve passes to its right), not from a point test near the
+  curve; only a boundary the curve does not cross is tested, at its midpoint.
 - between cuts f is constant and x y' has degree 2p - 1: p Gauss-Legendre points per piece are exact.
 - the gradient is the boundary integral -closed integral f(C) N_l (y', -x') dv on the same pieces
   (Reynolds transport: the moving cuts contribute nothing), so it is exact too.
@@ -17,17 +21,20 @@ together): a query walks every patch, and an evaluation costs about a millisecon
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..nurbs.basis import basis_matrices
+from ..nurbs.bernstein_roots import bracket_roots
 from ..nurbs.quadrature import span_breaks
-from ..substrate.clipping import (circle_levels, circle_position, collect_edges, edge_pieces, mutual_splits,
-                                  segment_levels)
+from ..substrate.clipping import circle_position, collect_edges, edge_pieces, mutual_splits
 
-SAMPLES_PER_SPAN = 16
-_REFINE = 12      # bracketed Halley steps at most (cubic convergence: 2-3 from the regula falsi start)
+SAMPLES_PER_SPAN = 16  # the curve's polygon, for a boundary it does not cross (inside or not)
+_REFINE = 12      # bracketed Halley steps at most (cubic convergence: 2-4 from the control polygon's root)
 _CONVERGED = 1e-10  # a Halley step this small (span fractions) leaves an error ~1e-30 at a simple root
 _ROUNDING = 1e-14   # ... and after a bisection step (a grazing, double root) the bracket must shrink to this
+_ZERO = 1e-13       # a level this small against the edge's size and the base's is rounding (a line along an edge)
 
 
 def _horner(coef: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -82,15 +89,16 @@ class SharpWetting:
         size = float(max(hi - lo))
         edges, (seg_mutual, circ_mutual) = self._edges(patches, lo, hi, size)
         cuts_v = []
-        seg_cuts, circ_cuts = seg_mutual, circ_mutual
+        seg_cuts = seg_mutual + (np.zeros(len(seg_mutual[0])),)  # the boundaries' mutual cuts: no side changes
+        circ_cuts = circ_mutual + (np.zeros(len(circ_mutual[0])),)
         if len(edges.segments):
-            v, which, t = self._crossings(coef, Cs, edges, "segment")
+            v, which, t, entering = self._crossings(coef, edges, "segment", size)
             ok = (t >= 0.0) & (t <= 1.0)
-            seg_cuts = (np.concatenate([seg_mutual[0], which[ok]]), np.concatenate([seg_mutual[1], t[ok]]))
+            seg_cuts = tuple(np.concatenate([m, c[ok]]) for m, c in zip(seg_cuts, (which, t, entering)))
             cuts_v.append(v[ok])
         if len(edges.circles):
-            v, which, phi = self._crossings(coef, Cs, edges, "circle")
-            circ_cuts = (np.concatenate([circ_mutual[0], which]), np.concatenate([circ_mutual[1], phi]))
+            v, which, phi, entering = self._crossings(coef, edges, "circle", size)
+            circ_cuts = tuple(np.concatenate([m, c]) for m, c in zip(circ_cuts, (which, phi, entering)))
             cuts_v.append(v)
         ends = np.unique(np.concatenate([self.breaks] + cuts_v)) if cuts_v else self.breaks
         a, b = ends[:-1], ends[1:]
@@ -140,29 +148,30 @@ class SharpWetting:
         self._edge_cache = (patches, (lo - pad, hi + pad), edges, mutual)
         return edges, mutual
 
-    def _crossings(self, power: np.ndarray, Cs: np.ndarray, edges, kind: str):
-        """Parameters v where C crosses the edges' lines or circles, which edge, and where along it
-        (the parameter t in [0, 1] of a segment, which may fall outside it; the angle of a circle).
+    def _crossings(self, power: np.ndarray, edges, kind: str, size: float):
+        """Parameters v where C crosses the edges' lines or circles, which edge, where along it (the
+        parameter t in [0, 1] of a segment, which may fall outside it; the angle of a circle), and
+        whether the edge enters the base there (the curve passes to the edge's right: +1, else -1).
 
-        Each crossing is bracketed by two samples and polished by Halley's method (bisection when a
-        step leaves the bracket) on the level's polynomial along the span, s in [0, 1].
+        Every root of each edge's level polynomial on each span (``_levels``) is bracketed alone by
+        Bernstein subdivision (``bracket_roots``: two crossings however close are both found), then
+        polished by Halley's method (bisection when a step leaves the bracket).
         """
-        g = segment_levels(edges, Cs) if kind == "segment" else circle_levels(edges, Cs)
-        above = g > 0
-        change = np.empty_like(above)
-        np.not_equal(above[:, :-1], above[:, 1:], out=change[:, :-1])
-        np.not_equal(above[:, -1], above[:, 0], out=change[:, -1])
-        which, k = np.nonzero(change)
-        if not len(which):
-            return np.zeros(0), np.zeros(0, int), np.zeros(0)
-        span = k // SAMPLES_PER_SPAN
+        level = self._levels(edges, kind, power)  # (E, S, degree + 1)
+        E, S = level.shape[:2]
+        level = level.reshape(E * S, -1)
+        if kind == "segment":
+            d = edges.segments[:, 2:] - edges.segments[:, :2]
+            scale = np.hypot(d[:, 0], d[:, 1]) * (size + np.abs(edges.segments).max(axis=1))
+        else:
+            scale = (edges.circles[:, 2] + size) ** 2
+        pair, a, b, ga, gb, s = bracket_roots(level, np.repeat(_ZERO * scale, S))
+        if not len(pair):
+            return np.zeros(0), np.zeros(0, int), np.zeros(0), np.zeros(0)
+        which, span = pair // S, pair % S
         coef = power[span]  # (q, p + 1, 2)
-        level = self._level_polynomials(edges, kind, which, coef)  # g(s) of each crossing's span
-        a = (k % SAMPLES_PER_SPAN) / SAMPLES_PER_SPAN
-        b = a + 1.0 / SAMPLES_PER_SPAN
-        ga, gb = g[which, k], g[which, (k + 1) % g.shape[1]]
+        level = level[pair]
         positive = ga > 0  # the sign at a; the bracket's ends keep their signs
-        s = np.clip(a + (b - a) * ga / np.where(ga - gb == 0, 1.0, ga - gb), a, b)  # regula falsi start
         degree = level.shape[1] - 1
         exponents = np.arange(degree + 1)
         d1 = level[:, 1:] * exponents[1:]  # g' and g'' as polynomials
@@ -183,32 +192,45 @@ class SharpWetting:
                 if step <= (_CONVERGED if inside.all() else _ROUNDING):  # a bisection's step is its error
                     break
         v = self.breaks[span] + s * (self.breaks[span + 1] - self.breaks[span])
+        # a segment's level n . (C - a) (n its left normal) falls where the curve passes to its right;
+        # a circle's |C - c|^2 - r^2 rises where the curve leaves it, to the right of the counter-clockwise circle
+        entering = np.where(positive if kind == "segment" else ~positive, 1.0, -1.0)
         if kind == "segment":  # t = (C(s) - a) . d / |d|^2, a polynomial in s too
-            S = edges.segments[which]
-            d = S[:, 2:] - S[:, :2]
-            along = _projection(coef, S[:, :2], d / np.einsum("qk,qk->q", d, d)[:, None])
-            return v, which, np.einsum("qi,qi->q", along, s[:, None] ** np.arange(along.shape[1]))
-        return v, which, circle_position(edges, which, _horner(coef, s)[0])
+            seg = edges.segments[which]
+            d = seg[:, 2:] - seg[:, :2]
+            along = _projection(coef, seg[:, :2], d / np.einsum("qk,qk->q", d, d)[:, None])
+            return v, which, np.einsum("qi,qi->q", along, s[:, None] ** np.arange(along.shape[1])), entering
+        return v, which, circle_position(edges, which, _horner(coef, s)[0]), entering
 
     @staticmethod
-    def _level_polynomials(edges, kind, which, coef: np.ndarray) -> np.ndarray:
-        """The level function along each crossing's span as a polynomial in s (q, degree + 1),
-        lowest power first: n . (C(s) - a) (degree p) for a segment, |C(s) - c|^2 - r^2 (degree 2p)
-        for a circle; the refinement then evaluates one scalar polynomial per crossing."""
+    def _levels(edges, kind, coef: np.ndarray) -> np.ndarray:
+        """Every edge's level function along every span as a polynomial in s (E, S, degree + 1),
+        lowest power first: n . (C(s) - a) (degree p; n the segment's left normal, its length) for a
+        segment, |C(s) - c|^2 - r^2 (degree 2p) for a circle; ``coef`` (S, p + 1, 2) the spans' power forms."""
         if kind == "segment":
-            S = edges.segments[which]
-            d = S[:, 2:] - S[:, :2]
-            return _projection(coef, S[:, :2], np.stack([-d[:, 1], d[:, 0]], axis=1))
-        K = edges.circles[which]
-        r = coef.copy()
-        r[:, 0] -= K[:, :2]
+            seg = edges.segments
+            d = seg[:, 2:] - seg[:, :2]
+            n = np.stack([-d[:, 1], d[:, 0]], axis=1)
+            out = np.einsum("sik,ek->esi", coef, n)
+            out[:, :, 0] -= np.einsum("ek,ek->e", seg[:, :2], n)[:, None]
+            return out
+        K = edges.circles
         p = coef.shape[1] - 1
-        square = np.einsum("qik,qjk->qij", r, r)
-        level = np.zeros((len(which), 2 * p + 1))
-        for i in range(p + 1):  # the product's coefficients: sums along the anti-diagonals
-            level[:, i:i + p + 1] += square[:, i]
-        level[:, 0] -= K[:, 2] ** 2
+        square = np.einsum("sik,sjk->sij", coef, coef).reshape(coef.shape[0], -1) @ _antidiagonals(p)  # |C|^2
+        level = np.broadcast_to(square, (len(K),) + square.shape).copy()
+        level[:, :, :p + 1] -= 2.0 * np.einsum("sik,ek->esi", coef, K[:, :2])
+        level[:, :, 0] += (np.einsum("ek,ek->e", K[:, :2], K[:, :2]) - K[:, 2] ** 2)[:, None]
         return level
+
+
+@lru_cache(maxsize=8)
+def _antidiagonals(p: int) -> np.ndarray:
+    """((p + 1)^2, 2p + 1): sums a product's coefficient matrix c_i c_j along its anti-diagonals i + j."""
+    i, j = np.divmod(np.arange((p + 1) ** 2), p + 1)
+    out = np.zeros(((p + 1) ** 2, 2 * p + 1))
+    out[np.arange((p + 1) ** 2), i + j] = 1.0
+    out.setflags(write=False)
+    return out
 
 
 def _projection(coef: np.ndarray, origin: np.ndarray, vector: np.ndarray) -> np.ndarray:

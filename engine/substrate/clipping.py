@@ -12,7 +12,7 @@ the values on its sides may change), and ``f_left``/``f_right`` are the values o
 boundary painted over contributes nothing). Along C, f is constant between consecutive
 crossings, so a Gauss-Legendre rule per sub-interval integrates the polynomial x y' exactly;
 integral_e x dy of a segment or a circular arc is a closed form. This module holds the boundary
-geometry: the edges in a box, their levels along a sampled curve, and the pieces of the edge sum.
+geometry: the edges in a box, their mutual cuts, and the pieces of the edge sum.
 """
 from __future__ import annotations
 
@@ -111,22 +111,6 @@ def _merge_collinear(S: np.ndarray, owner: np.ndarray) -> tuple[np.ndarray, np.n
     return np.vstack(out), np.concatenate(owners)
 
 
-def segment_levels(edges: Edges, C: np.ndarray) -> np.ndarray:
-    """Signed distances-like levels g (ns, N) of points C (N, 2) to the segments' lines: n . (C - a)."""
-    S = edges.segments
-    d = S[:, 2:] - S[:, :2]
-    n = np.stack([-d[:, 1], d[:, 0]], axis=1)
-    return n @ C.T - np.sum(n * S[:, :2], axis=1)[:, None]
-
-
-def circle_levels(edges: Edges, C: np.ndarray) -> np.ndarray:
-    """|C - c|^2 - r^2 (nc, N)."""
-    K = edges.circles
-    dx = C[None, :, 0] - K[:, 0, None]
-    dy = C[None, :, 1] - K[:, 1, None]
-    return dx * dx + dy * dy - (K[:, 2] ** 2)[:, None]
-
-
 def circle_position(edges: Edges, which: np.ndarray, P: np.ndarray) -> np.ndarray:
     """Polar angle in [0, 2 pi) of points P around circle ``which``'s centre."""
     K = edges.circles[which]
@@ -216,15 +200,39 @@ def point_in_closed_curve(Q: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     return (np.bincount(q[Q[q, 0] < xc], minlength=len(Q)) % 2) == 1
 
 
+def _sides(rows: np.ndarray, flag: np.ndarray, cyclic: bool) -> np.ndarray:
+    """Per event of boundaries cut in order (``rows`` sorted, one run per boundary), whether the
+    boundary lies inside the curve just after it: +1 inside, -1 outside, 0 unknown (no crossing of
+    the curve on that boundary). ``flag``: +1 where the boundary enters the curve, -1 where it
+    leaves, 0 for a cut that is no crossing of the curve. Before a boundary's first crossing it is
+    on the other side of it, or on a closed boundary (``cyclic``) on the side its last one left."""
+    count = len(rows)
+    at = np.arange(count)
+    start = np.searchsorted(rows, rows, side="left")
+    stop = np.searchsorted(rows, rows, side="right")
+    crossing = flag != 0
+    last = np.maximum.accumulate(np.where(crossing, at, -1))  # the latest crossing at or before each event
+    before = last >= start
+    if cyclic:
+        wrap = last[stop - 1]  # the boundary's last crossing
+        fallback = np.where(wrap >= start, flag[np.maximum(wrap, 0)], 0.0)
+    else:
+        first = np.minimum.accumulate(np.where(crossing, at, count)[::-1])[::-1]  # the next crossing
+        fallback = np.where(first < stop, -flag[np.minimum(first, count - 1)], 0.0)
+    return np.where(before, flag[np.maximum(last, 0)], fallback)
+
+
 def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.ndarray,
                 scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The boundary pieces inside the curve (sampled as ``polygon``), for the edge sum
-    sum (f_left - f_right) * integral x dy: each piece's midpoint (k, 2), the offset to its left
-    side (k, 2; 1e-9 of ``scale``, the base's size) where f_left is read (f_right at minus it),
-    and its integral of x dy (k,).
+    """The boundary pieces inside the curve, for the edge sum sum (f_left - f_right) * integral x dy:
+    each piece's midpoint (k, 2), the offset to its left side (k, 2; 1e-9 of ``scale``, the base's
+    size) where f_left is read (f_right at minus it), and its integral of x dy (k,).
 
-    ``seg_cuts``: (rows, t), the parameters where segments are cut; ``circ_cuts``: (rows, angles)
-    where circles are cut (flat arrays, any order, repeats allowed).
+    ``seg_cuts``: (rows, t, flag), the parameters where segments are cut; ``circ_cuts``: (rows,
+    angles, flag) where circles are cut (flat arrays, any order, repeats allowed). ``flag``: +1
+    where the boundary enters the curve, -1 where it leaves it, 0 at a cut by another boundary.
+    Inside or outside follows from the crossings (``_sides``); a boundary the curve does not cross
+    is tested at its pieces' midpoints against ``polygon``, a fine sampling of the curve.
     """
     eps = 1e-9 * scale
     S, K = edges.segments, edges.circles
@@ -233,14 +241,16 @@ def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.nda
         n = len(S)
         rows = np.concatenate([np.arange(n), np.arange(n), seg_cuts[0]])
         t = np.concatenate([np.zeros(n), np.ones(n), np.clip(seg_cuts[1], 0.0, 1.0)])
+        flag = np.concatenate([np.zeros(2 * n), seg_cuts[2]])
         order = np.lexsort((t, rows))
-        rows, t = rows[order], t[order]
+        rows, t, flag = rows[order], t[order], flag[order]
+        side = _sides(rows, flag, cyclic=False)[:-1]
         piece = (rows[1:] == rows[:-1]) & (t[1:] > t[:-1])
-        rows, lo, hi = rows[:-1][piece], t[:-1][piece], t[1:][piece]
+        rows, lo, hi, side = rows[:-1][piece], t[:-1][piece], t[1:][piece], side[piece]
         a, d = S[rows, :2], S[rows, 2:] - S[rows, :2]
         p0, p1 = a + lo[:, None] * d, a + hi[:, None] * d
         mid = 0.5 * (p0 + p1)
-        inside = point_in_closed_curve(mid, polygon)
+        inside = _inside(side, mid, polygon)
         mid, d, p0, p1 = mid[inside], d[inside], p0[inside], p1[inside]
         left = np.stack([-d[:, 1], d[:, 0]], axis=1)
         left *= (eps / np.hypot(left[:, 0], left[:, 1]))[:, None]
@@ -251,25 +261,35 @@ def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.nda
         uncut = np.setdiff1d(np.arange(len(K)), circ_cuts[0])  # a whole circle: one piece from angle 0
         rows = np.concatenate([circ_cuts[0], uncut])
         phi = np.concatenate([np.mod(circ_cuts[1], 2 * np.pi), np.zeros(len(uncut))])
+        flag = np.concatenate([circ_cuts[2], np.zeros(len(uncut))])
         order = np.lexsort((phi, rows))
-        rows, phi = rows[order], phi[order]
-        keep = np.ones(len(rows), bool)
-        keep[1:] = (rows[1:] != rows[:-1]) | (phi[1:] > phi[:-1])  # repeated cuts once
-        rows, lo = rows[keep], phi[keep]
+        rows, lo, flag = rows[order], phi[order], flag[order]
+        side = _sides(rows, flag, cyclic=True)
         last = np.append(rows[1:] != rows[:-1], True)  # a circle's last cut closes on its first
-        first = np.flatnonzero(np.append(True, rows[1:] != rows[:-1]))
+        first = np.searchsorted(rows, rows, side="left")
         hi = np.append(lo[1:], 0.0)
-        hi[last] = lo[first] + 2 * np.pi
+        hi[last] = lo[first[last]] + 2 * np.pi
+        piece = hi > lo  # repeated cuts once
+        rows, lo, hi, side = rows[piece], lo[piece], hi[piece], side[piece]
         cx, cy, r = K[rows, 0], K[rows, 1], K[rows, 2]
         m = 0.5 * (lo + hi)
         mid = np.stack([cx + r * np.cos(m), cy + r * np.sin(m)], axis=1)
-        inside = point_in_closed_curve(mid, polygon)
+        inside = _inside(side, mid, polygon)
         cx, cy, r, lo, hi, m, mid = (a[inside] for a in (cx, cy, r, lo, hi, m, mid))
         mids.append(mid)
         lefts.append(np.stack([-np.cos(m), -np.sin(m)], axis=1) * eps)  # left of a counter-clockwise circle
         xdys.append(cx * r * (np.sin(hi) - np.sin(lo))
                     + r * r * (0.5 * (hi - lo) + 0.25 * (np.sin(2 * hi) - np.sin(2 * lo))))
     return np.concatenate(mids), np.concatenate(lefts), np.concatenate(xdys)
+
+
+def _inside(side: np.ndarray, mid: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Pieces inside the curve: by their side where known, else by an even-odd test of their midpoints."""
+    inside = side > 0
+    unknown = side == 0
+    if np.any(unknown):
+        inside[unknown] = point_in_closed_curve(mid[unknown], polygon)
+    return inside
 
 
 def edge_distance(edges: Edges, Q: np.ndarray) -> np.ndarray:
