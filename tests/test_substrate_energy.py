@@ -116,17 +116,15 @@ def test_uniform_substrate_equals_the_young_angle():
     assert np.array_equal(a.grad_energy, b.grad_energy)
 
 
-def clipped_area(polygon, x0, x1, y0, y1):
-    """Area of a polygon (N, 2) inside the rectangle [x0, x1] x [y0, y1] (Sutherland-Hodgman:
-    exact for a convex clip region), by the shoelace formula."""
+def clipped_by_half_planes(polygon, planes):
+    """Area of a polygon (N, 2) inside the convex region n . x <= c of every (n, c) in ``planes``
+    (Sutherland-Hodgman), by the shoelace formula."""
     pts = polygon
-    for axis, bound, keep_below in ((0, x0, False), (0, x1, True), (1, y0, False), (1, y1, True)):
-        if not len(pts):
+    for n, c in planes:
+        if len(pts) < 3:
             return 0.0
         q = np.roll(pts, -1, axis=0)
-        a, b = pts[:, axis] - bound, q[:, axis] - bound
-        if keep_below:
-            a, b = -a, -b
+        a, b = c - pts @ n, c - q @ n
         out = []
         for p0, p1, s0, s1 in zip(pts, q, a, b):
             if s0 >= 0:
@@ -138,6 +136,13 @@ def clipped_area(polygon, x0, x1, y0, y1):
         return 0.0
     x, y = pts[:, 0], pts[:, 1]
     return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def clipped_area(polygon, x0, x1, y0, y1):
+    """Area of a polygon (N, 2) inside the rectangle [x0, x1] x [y0, y1]."""
+    planes = [(np.array([-1.0, 0.0]), -x0), (np.array([1.0, 0.0]), x1),
+              (np.array([0.0, -1.0]), -y0), (np.array([0.0, 1.0]), y1)]
+    return clipped_by_half_planes(polygon, planes)
 
 
 def test_coincident_edges_count_once():
@@ -187,28 +192,6 @@ def test_even_odd_test_against_the_curve_it_samples():
     Q = np.array([[0.5, 0.0], [0.5, 0.5], [1.5, 0.5], [-0.5, 1.0], [0.5, 1.0], [0.5, -0.1]])
     assert point_in_closed_curve(Q, square).tolist() == [True, True, False, False, False, False]
     assert point_in_closed_curve(np.zeros((0, 2)), square).shape == (0,)
-
-
-def clipped_by_half_planes(polygon, planes):
-    """Area of a polygon (N, 2) inside the convex region n . x <= c of every (n, c) in ``planes``
-    (Sutherland-Hodgman), by the shoelace formula."""
-    pts = polygon
-    for n, c in planes:
-        if len(pts) < 3:
-            return 0.0
-        q = np.roll(pts, -1, axis=0)
-        a, b = c - pts @ n, c - q @ n
-        out = []
-        for p0, p1, s0, s1 in zip(pts, q, a, b):
-            if s0 >= 0:
-                out.append(p0)
-            if (s0 >= 0) != (s1 >= 0):
-                out.append(p0 + (p1 - p0) * (s0 / (s0 - s1)))
-        pts = np.array(out)
-    if len(pts) < 3:
-        return 0.0
-    x, y = pts[:, 0], pts[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
 
 
 def test_an_edge_grazing_the_line_is_cut_at_both_crossings():
