@@ -12,7 +12,7 @@ cross-section area is (w^2 / 4)(theta - sin theta cos theta) / sin^2 theta and i
 2 sin(theta) / w + kappa_along (kappa_along measured on the drop's crest). The test compares the
 middle cross-section (the plane x = 0), with theta the edge angle measured there, against these.
 The edge angle itself depends on the drop's length, which its ends set; on the polar grid it is
-not converged in the grid (docs/substrates.md: 42.4, 39.7, 36.6 deg on 16, 24, 32).
+not converged in the grid (docs/substrates.md: 42.4, 39.6, 36.9 deg on 16, 24, 32).
 
 ``python tests/test_substrate_stripes.py 16 24 32`` prints the table of docs/substrates.md.
 """
@@ -95,7 +95,7 @@ def measure(solver) -> dict:
 # partly pinned line was resampled (arc 0.89 %, area 0.92 %, pressure 1.1 % off then)
 @pytest.mark.parametrize("grid, arc_tol, area_tol, pressure_tol", [
     (16, 0.015, 0.01, 0.015),  # measured 0.86 %, 0.13 %, 0.87 %
-    pytest.param(24, 0.006, 0.006, 0.006, marks=pytest.mark.slow)])  # measured 0.24 %, 0.23 %, 0.13 %
+    pytest.param(24, 0.006, 0.006, 0.006, marks=pytest.mark.slow)])  # measured 0.24 %, 0.22 %, 0.13 %
 def test_drop_on_a_stripe_has_the_channel_cross_section_in_its_middle(grid, arc_tol, area_tol, pressure_tol):
     m = measure(relaxed(grid))
     assert m["converged"]
