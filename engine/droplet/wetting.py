@@ -174,14 +174,13 @@ class SharpWetting:
         positive = ga > 0  # the sign at a; the bracket's ends keep their signs
         degree = level.shape[1] - 1
         exponents = np.arange(degree + 1)
-        d1 = level[:, 1:] * exponents[1:]  # g' and g'' as polynomials
-        d2 = d1[:, 1:] * exponents[1:-1]
+        polys = np.zeros((len(pair), 3, degree + 1))  # g, g' and g'' as polynomials, evaluated together
+        polys[:, 0] = level
+        polys[:, 1, :-1] = level[:, 1:] * exponents[1:]
+        polys[:, 2, :-2] = polys[:, 1, 1:-1] * exponents[1:-1]
         with np.errstate(divide="ignore", invalid="ignore"):
             for _ in range(_REFINE):
-                powers = s[:, None] ** exponents
-                gv = np.einsum("qi,qi->q", level, powers)
-                dg = np.einsum("qi,qi->q", d1, powers[:, :-1])
-                ddg = np.einsum("qi,qi->q", d2, powers[:, :-2])
+                gv, dg, ddg = np.einsum("qki,qi->kq", polys, s[:, None] ** exponents)
                 same = (gv > 0) == positive
                 a, b = np.where(same, s, a), np.where(same, b, s)
                 halley = s - 2.0 * gv * dg / (2.0 * dg * dg - gv * ddg)

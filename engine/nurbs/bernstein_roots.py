@@ -89,7 +89,7 @@ def _polygon_root(B: np.ndarray, positive: np.ndarray) -> np.ndarray:
     """Where the Bernstein control polygon of each row (one sign change) crosses zero, as a fraction of
     the interval: the root to second order in the interval's width, a start for Newton-type steps."""
     d = B.shape[1] - 1
+    rows = np.arange(len(B))
     j = np.argmax(positive[:, 1:] != positive[:, :-1], axis=1)
-    b0 = np.take_along_axis(B, j[:, None], 1)[:, 0]
-    b1 = np.take_along_axis(B, j[:, None] + 1, 1)[:, 0]
+    b0, b1 = B[rows, j], B[rows, j + 1]
     return (j + b0 / np.where(b0 == b1, 1.0, b0 - b1)) / d
