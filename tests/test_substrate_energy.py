@@ -116,6 +116,12 @@ def test_uniform_substrate_equals_the_young_angle():
     assert np.array_equal(a.grad_energy, b.grad_energy)
 
 
+def shoelace(polygon):
+    """Signed area of a closed polygon (N, 2), positive anticlockwise."""
+    x, y = polygon[:, 0], polygon[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
 def clipped_by_half_planes(polygon, planes):
     """Area of a polygon (N, 2) inside the convex region n . x <= c of every (n, c) in ``planes``
     (Sutherland-Hodgman), by the shoelace formula."""
@@ -132,10 +138,7 @@ def clipped_by_half_planes(polygon, planes):
             if (s0 >= 0) != (s1 >= 0):
                 out.append(p0 + (p1 - p0) * (s0 / (s0 - s1)))
         pts = np.array(out)
-    if len(pts) < 3:
-        return 0.0
-    x, y = pts[:, 0], pts[:, 1]
-    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+    return shoelace(pts) if len(pts) >= 3 else 0.0
 
 
 def clipped_area(polygon, x0, x1, y0, y1):
@@ -161,7 +164,7 @@ def test_coincident_edges_count_once():
     drop = bump_perturbation(spherical_cap(24, volume=1.0, base_radius=1.0, contact_line="free"), 0.1, 0.4)
     ev = EnergyModel(drop).evaluate(drop.control_points, drop.physics.with_(substrate=sub), gradient=False)
     polygon = contact_polygon(drop, 20000)
-    total = 0.5 * float(np.sum(polygon[:, 0] * np.roll(polygon[:, 1], -1) - np.roll(polygon[:, 0], -1) * polygon[:, 1]))
+    total = shoelace(polygon)
     ref, rest = 0.0, total
     for box, angle in rects:
         area = clipped_area(polygon, *box)
@@ -212,7 +215,7 @@ def test_an_edge_grazing_the_line_is_cut_at_both_crossings():
     depth = 1e-6
     level = n @ graze - depth
     t = np.array([-n[1], n[0]])
-    rect = [level * n + 2 * t, level * n - 2 * t, (level + 2) * n - 2 * t, (level + 2) * n + 2 * t]  # counter-clockwise
+    rect = [level * n + 2 * t, level * n - 2 * t, (level + 2) * n - 2 * t, (level + 2) * n + 2 * t]  # ccw
     a0 = np.arctan2(cut[1], cut[0])
     wedge = [[0.0, 0.0], [3 * np.cos(a0 - 1.0), 3 * np.sin(a0 - 1.0)], [3 * np.cos(a0), 3 * np.sin(a0)]]
     theta_out, theta_wedge, theta_rect = 110.0, 60.0, 30.0
@@ -221,9 +224,9 @@ def test_an_edge_grazing_the_line_is_cut_at_both_crossings():
         {"shape": "polygon", "vertices": [list(p) for p in rect], "young_angle": theta_rect}]})
     ev = EnergyModel(drop).evaluate(drop.control_points, drop.physics.with_(substrate=sub), gradient=False)
     polygon = contact_polygon(drop, 40000)
-    total = 0.5 * float(np.sum(polygon[:, 0] * np.roll(polygon[:, 1], -1) - np.roll(polygon[:, 0], -1) * polygon[:, 1]))
+    total = shoelace(polygon)
     sides = lambda pts: [(np.array([q[1] - p[1], p[0] - q[0]]), np.array([q[1] - p[1], p[0] - q[0]]) @ p)
-                         for p, q in zip(pts, pts[1:] + pts[:1])]  # counter-clockwise vertices: inside on the left
+                         for p, q in zip(pts, pts[1:] + pts[:1])]  # ccw vertices: inside on the left
     in_wedge = clipped_by_half_planes(polygon, sides([np.array(p) for p in wedge]))
     in_rect = clipped_by_half_planes(polygon, sides(rect))
     assert in_wedge > 0.3 and 0.0 < in_rect < 1e-8  # a sliver: (4 / 3) of its chord times its depth
@@ -232,3 +235,23 @@ def test_an_edge_grazing_the_line_is_cut_at_both_crossings():
     ref += (cos(theta_rect) - cos(theta_out)) * in_rect
     # a missed pair of crossings gives the piece from the wedge's edge onwards 30 deg: ~0.05 off
     assert -ev.wetting_term == pytest.approx(ref, abs=1e-7)
+
+
+def test_an_edge_is_inside_between_its_entering_and_leaving_crossings():
+    """Sides of edge pieces from the crossings' directions: inside after an entering crossing,
+    outside before it; two crossings at one position (a tangency, their order rounding's) cancel,
+    and crossings that do not alternate leave the edge to the point test (0)."""
+    from engine.substrate.clipping import _sides
+    rows = np.zeros(4, int)
+    ends = np.array([0.0, 0.3, 0.7, 1.0])
+    assert _sides(rows, ends, np.array([0.0, 1.0, -1.0, 0.0]), cyclic=False).tolist() == [-1, 1, -1, -1]
+    assert _sides(rows, ends, np.array([0.0, -1.0, 1.0, 0.0]), cyclic=False).tolist() == [1, -1, 1, 1]
+    tangency = np.array([0.0, 0.5, 0.5, 1.0])
+    assert _sides(rows, tangency, np.array([0.0, -1.0, 1.0, 0.0]), cyclic=False).tolist() == [0, 0, 0, 0]
+    assert _sides(rows, ends, np.array([0.0, 1.0, 1.0, 0.0]), cyclic=False).tolist() == [0, 0, 0, 0]
+    circle = np.array([0.5, 2.0, 4.0, 5.0])  # a circle's cuts: before the first, the side the last left
+    sides = _sides(rows, circle, np.array([1.0, 0.0, -1.0, 0.0]), cyclic=True)
+    assert sides.tolist() == [1, 1, -1, -1]
+    two = np.array([0, 0, 1, 1])  # runs of two boundaries are kept apart
+    sides = _sides(two, np.array([0.0, 0.4, 0.0, 1.0]), np.array([0.0, -1.0, 0.0, 0.0]), cyclic=False)
+    assert sides.tolist() == [1, -1, 0, 0]

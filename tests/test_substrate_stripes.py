@@ -121,7 +121,7 @@ def test_a_drop_too_wide_for_its_stripe_meets_the_background_beside_it():
     gave whole pieces of the line the stripe's angle, and the relaxation settled into that error
     (3e-3 of the energy too low) and stalled there. Against the areas of the base on and off the
     stripe, clipped from a fine polygon of the contact line (exact for a band)."""
-    from test_substrate_energy import clipped_area, contact_polygon
+    from test_substrate_energy import clipped_area, contact_polygon, shoelace
     from engine.droplet.energy import EnergyModel
     sub = substrate_from_dict({"young_angle": 110, "patches": [
         {"shape": "stripes", "width": 0.6, "period": 2.0, "young_angle": 40}]})
@@ -131,7 +131,7 @@ def test_a_drop_too_wide_for_its_stripe_meets_the_background_beside_it():
     state, P = solver.state, solver.inner.P
     wetting = -EnergyModel(state).evaluate(P, state.physics, gradient=False).wetting_term
     polygon = contact_polygon(state, 40000)
-    base = 0.5 * float(np.sum(polygon[:, 0] * np.roll(polygon[:, 1], -1) - np.roll(polygon[:, 0], -1) * polygon[:, 1]))
+    base = shoelace(polygon)
     band = clipped_area(polygon, -10.0, 10.0, -0.3, 0.3)
     assert np.ptp(polygon[:, 1]) > 0.6 + 0.2  # wider than the stripe
     ref = np.cos(np.radians(40)) * band + np.cos(np.radians(110)) * (base - band)

@@ -34,7 +34,7 @@ SAMPLES_PER_SPAN = 16  # the curve's polygon, for a boundary it does not cross (
 _REFINE = 12      # bracketed Halley steps at most (cubic convergence: 2-4 from the control polygon's root)
 _CONVERGED = 1e-10  # a Halley step this small (span fractions) leaves an error ~1e-30 at a simple root
 _ROUNDING = 1e-14   # ... and after a bisection step (a grazing, double root) the bracket must shrink to this
-_ZERO = 1e-13       # a level this small against the edge's size and the base's is rounding (a line along an edge)
+_ZERO = 1e-13       # a level this small for the edge's and base's sizes is rounding (a line along an edge)
 
 
 def _horner(coef: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -89,7 +89,7 @@ class SharpWetting:
         size = float(max(hi - lo))
         edges, (seg_mutual, circ_mutual) = self._edges(patches, lo, hi, size)
         cuts_v = []
-        seg_cuts = seg_mutual + (np.zeros(len(seg_mutual[0])),)  # the boundaries' mutual cuts: no side changes
+        seg_cuts = seg_mutual + (np.zeros(len(seg_mutual[0])),)  # mutual cuts: the sides do not change
         circ_cuts = circ_mutual + (np.zeros(len(circ_mutual[0])),)
         if len(edges.segments):
             v, which, t, entering = self._crossings(coef, edges, "segment", size)
@@ -192,7 +192,7 @@ class SharpWetting:
                     break
         v = self.breaks[span] + s * (self.breaks[span + 1] - self.breaks[span])
         # a segment's level n . (C - a) (n its left normal) falls where the curve passes to its right;
-        # a circle's |C - c|^2 - r^2 rises where the curve leaves it, to the right of the counter-clockwise circle
+        # a circle's |C - c|^2 - r^2 rises where the curve leaves it: to the counter-clockwise circle's right
         entering = np.where(positive if kind == "segment" else ~positive, 1.0, -1.0)
         if kind == "segment":  # t = (C(s) - a) . d / |d|^2, a polynomial in s too
             seg = edges.segments[which]
@@ -205,7 +205,8 @@ class SharpWetting:
     def _levels(edges, kind, coef: np.ndarray) -> np.ndarray:
         """Every edge's level function along every span as a polynomial in s (E, S, degree + 1),
         lowest power first: n . (C(s) - a) (degree p; n the segment's left normal, its length) for a
-        segment, |C(s) - c|^2 - r^2 (degree 2p) for a circle; ``coef`` (S, p + 1, 2) the spans' power forms."""
+        segment, |C(s) - c|^2 - r^2 (degree 2p) for a circle; ``coef`` (S, p + 1, 2): the spans' power
+        forms."""
         if kind == "segment":
             seg = edges.segments
             d = seg[:, 2:] - seg[:, :2]

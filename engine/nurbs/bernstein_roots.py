@@ -33,7 +33,7 @@ def _maps(d: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             to_b[i, j] = comb(j, i) / comb(d, i)  # b_j = sum_{i <= j} C(j, i) / C(d, i) a_i
             left[i, j] = comb(j, i) * 0.5 ** j  # b^L_j = sum_{i <= j} C(j, i) 2^-j b_i
         for i in range(j, d + 1):
-            right[i, j] = comb(d - j, i - j) * 0.5 ** (d - j)  # b^R_j = sum_{i >= j} C(d - j, i - j) 2^-(d-j) b_i
+            right[i, j] = comb(d - j, i - j) * 0.5 ** (d - j)  # b^R_j = sum_{i >= j} C(d-j, i-j) 2^-(d-j) b_i
     for a in (to_b, left, right):
         a.setflags(write=False)
     return to_b, left, right
@@ -62,14 +62,16 @@ def bracket_roots(power: np.ndarray, zero: np.ndarray) -> tuple[np.ndarray, ...]
         changes = np.count_nonzero(positive[:, 1:] != positive[:, :-1], axis=1)
         one, many = changes == 1, changes > 1
         if np.any(one):
-            found.append((rows[one], lo[one], 0.5 ** depth, B[one, 0], B[one, -1], _polygon_root(B[one], positive[one])))
+            start = _polygon_root(B[one], positive[one])
+            found.append((rows[one], lo[one], 0.5 ** depth, B[one, 0], B[one, -1], start))
         if not np.any(many):
             break
         B, rows, lo, positive = B[many], rows[many], lo[many], positive[many]
         stop = np.abs(B).max(axis=1) <= zero[rows] if depth < MAX_DEPTH else np.ones(len(B), bool)
         if np.any(stop):  # rounding, or still several roots this close: decided by the end values
             ends = stop & (positive[:, 0] != positive[:, -1])
-            found.append((rows[ends], lo[ends], 0.5 ** depth, B[ends, 0], B[ends, -1], np.full(np.count_nonzero(ends), 0.5)))
+            middle = np.full(np.count_nonzero(ends), 0.5)
+            found.append((rows[ends], lo[ends], 0.5 ** depth, B[ends, 0], B[ends, -1], middle))
             B, rows, lo = B[~stop], rows[~stop], lo[~stop]
             if not len(B):
                 break
@@ -82,7 +84,8 @@ def bracket_roots(power: np.ndarray, zero: np.ndarray) -> tuple[np.ndarray, ...]
     rows, lo, width, g_lo, g_hi, at = zip(*found)
     width = np.concatenate([np.full(len(r), w) for r, w in zip(rows, width)])
     lo = np.concatenate(lo)
-    return np.concatenate(rows), lo, lo + width, np.concatenate(g_lo), np.concatenate(g_hi), lo + width * np.concatenate(at)
+    start = lo + width * np.concatenate(at)
+    return np.concatenate(rows), lo, lo + width, np.concatenate(g_lo), np.concatenate(g_hi), start
 
 
 def _polygon_root(B: np.ndarray, positive: np.ndarray) -> np.ndarray:

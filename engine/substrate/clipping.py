@@ -200,12 +200,18 @@ def point_in_closed_curve(Q: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     return (np.bincount(q[Q[q, 0] < xc], minlength=len(Q)) % 2) == 1
 
 
-def _sides(rows: np.ndarray, flag: np.ndarray, cyclic: bool) -> np.ndarray:
-    """Per event of boundaries cut in order (``rows`` sorted, one run per boundary), whether the
-    boundary lies inside the curve just after it: +1 inside, -1 outside, 0 unknown (no crossing of
-    the curve on that boundary). ``flag``: +1 where the boundary enters the curve, -1 where it
+def _sides(rows: np.ndarray, position: np.ndarray, flag: np.ndarray, cyclic: bool) -> np.ndarray:
+    """Per event of boundaries cut in order (``rows`` sorted, one run per boundary, ``position`` the
+    events' positions along it), whether the boundary lies inside the curve just after it: +1
+    inside, -1 outside, 0 unknown. ``flag``: +1 where the boundary enters the curve, -1 where it
     leaves, 0 for a cut that is no crossing of the curve. Before a boundary's first crossing it is
-    on the other side of it, or on a closed boundary (``cyclic``) on the side its last one left."""
+    on the other side of it, or on a closed boundary (``cyclic``) on the side its last one left.
+    Two crossings at one position (a tangency: their order is rounding's) cancel. Unknown: a
+    boundary the curve does not cross, or whose crossings still do not alternate."""
+    flag = flag.copy()
+    tie = (rows[1:] == rows[:-1]) & (position[1:] == position[:-1]) & (flag[1:] != 0) & (flag[:-1] != 0)
+    flag[1:][tie] = 0.0
+    flag[:-1][tie] = 0.0
     count = len(rows)
     at = np.arange(count)
     start = np.searchsorted(rows, rows, side="left")
@@ -219,7 +225,12 @@ def _sides(rows: np.ndarray, flag: np.ndarray, cyclic: bool) -> np.ndarray:
     else:
         first = np.minimum.accumulate(np.where(crossing, at, count)[::-1])[::-1]  # the next crossing
         fallback = np.where(first < stop, -flag[np.minimum(first, count - 1)], 0.0)
-    return np.where(before, flag[np.maximum(last, 0)], fallback)
+    side = np.where(before, flag[np.maximum(last, 0)], fallback)
+    k = np.flatnonzero(crossing)
+    repeat = k[1:][(rows[k[1:]] == rows[k[:-1]]) & (flag[k[1:]] == flag[k[:-1]])]  # enters twice running
+    if len(repeat):
+        side[np.isin(rows, rows[repeat])] = 0.0
+    return side
 
 
 def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.ndarray,
@@ -244,7 +255,7 @@ def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.nda
         flag = np.concatenate([np.zeros(2 * n), seg_cuts[2]])
         order = np.lexsort((t, rows))
         rows, t, flag = rows[order], t[order], flag[order]
-        side = _sides(rows, flag, cyclic=False)[:-1]
+        side = _sides(rows, t, flag, cyclic=False)[:-1]
         piece = (rows[1:] == rows[:-1]) & (t[1:] > t[:-1])
         rows, lo, hi, side = rows[:-1][piece], t[:-1][piece], t[1:][piece], side[piece]
         a, d = S[rows, :2], S[rows, 2:] - S[rows, :2]
@@ -264,7 +275,7 @@ def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.nda
         flag = np.concatenate([circ_cuts[2], np.zeros(len(uncut))])
         order = np.lexsort((phi, rows))
         rows, lo, flag = rows[order], phi[order], flag[order]
-        side = _sides(rows, flag, cyclic=True)
+        side = _sides(rows, lo, flag, cyclic=True)
         last = np.append(rows[1:] != rows[:-1], True)  # a circle's last cut closes on its first
         first = np.searchsorted(rows, rows, side="left")
         hi = np.append(lo[1:], 0.0)
