@@ -56,43 +56,45 @@ def bracket_roots(power: np.ndarray, zero: np.ndarray) -> tuple[np.ndarray, ...]
     to_b, left, right = _maps(k - 1)
     B = power @ to_b
     rows, lo = np.arange(N), np.zeros(N)
-    found = []  # (rows, lo, width, g_lo, g_hi) per depth
+    found = []  # (rows, lo, hi, g_lo, g_hi, start) per depth
     for depth in range(MAX_DEPTH + 1):
+        width = 0.5 ** depth
         positive = B > 0
-        changes = np.count_nonzero(positive[:, 1:] != positive[:, :-1], axis=1)
+        flip = positive[:, 1:] != positive[:, :-1]
+        changes = flip.sum(axis=1)
         one, many = changes == 1, changes > 1
-        if np.any(one):
-            start = _polygon_root(B[one], positive[one])
-            found.append((rows[one], lo[one], 0.5 ** depth, B[one, 0], B[one, -1], start))
-        if not np.any(many):
+        if one.any():
+            Bo, lo_o = B[one], lo[one]
+            found.append((rows[one], lo_o, lo_o + width, Bo[:, 0], Bo[:, -1],
+                          lo_o + width * _polygon_root(Bo, flip[one])))
+        if not many.any():
             break
         B, rows, lo, positive = B[many], rows[many], lo[many], positive[many]
         stop = np.abs(B).max(axis=1) <= zero[rows] if depth < MAX_DEPTH else np.ones(len(B), bool)
-        if np.any(stop):  # rounding, or still several roots this close: decided by the end values
+        if stop.any():  # rounding, or still several roots this close: decided by the end values
             ends = stop & (positive[:, 0] != positive[:, -1])
-            middle = np.full(np.count_nonzero(ends), 0.5)
-            found.append((rows[ends], lo[ends], 0.5 ** depth, B[ends, 0], B[ends, -1], middle))
+            lo_e = lo[ends]
+            found.append((rows[ends], lo_e, lo_e + width, B[ends, 0], B[ends, -1], lo_e + 0.5 * width))
             B, rows, lo = B[~stop], rows[~stop], lo[~stop]
             if not len(B):
                 break
         B = np.concatenate([B @ left, B @ right])
         rows = np.concatenate([rows, rows])
-        lo = np.concatenate([lo, lo + 0.5 ** (depth + 1)])
+        lo = np.concatenate([lo, lo + 0.5 * width])
+    if len(found) == 1:
+        return found[0]
     if not found:
         empty = np.zeros(0)
         return np.zeros(0, int), empty, empty, empty, empty, empty
-    rows, lo, width, g_lo, g_hi, at = zip(*found)
-    width = np.concatenate([np.full(len(r), w) for r, w in zip(rows, width)])
-    lo = np.concatenate(lo)
-    start = lo + width * np.concatenate(at)
-    return np.concatenate(rows), lo, lo + width, np.concatenate(g_lo), np.concatenate(g_hi), start
+    return tuple(np.concatenate(parts) for parts in zip(*found))
 
 
-def _polygon_root(B: np.ndarray, positive: np.ndarray) -> np.ndarray:
-    """Where the Bernstein control polygon of each row (one sign change) crosses zero, as a fraction of
-    the interval: the root to second order in the interval's width, a start for Newton-type steps."""
+def _polygon_root(B: np.ndarray, flip: np.ndarray) -> np.ndarray:
+    """Where the Bernstein control polygon of each row crosses zero (``flip``: where its coefficients
+    change sign, once), as a fraction of the interval: the root to second order in the interval's
+    width, a start for Newton-type steps."""
     d = B.shape[1] - 1
     rows = np.arange(len(B))
-    j = np.argmax(positive[:, 1:] != positive[:, :-1], axis=1)
+    j = flip.argmax(axis=1)
     b0, b1 = B[rows, j], B[rows, j + 1]
     return (j + b0 / np.where(b0 == b1, 1.0, b0 - b1)) / d
