@@ -1,15 +1,16 @@
 """Every real root of many polynomials on [0, 1], each bracketed alone (Bernstein subdivision).
 
-A polynomial of degree d written in the Bernstein basis on an interval, sum_j b_j C(d, j) t^j (1 - t)^(d - j),
-has at most as many roots inside the interval as its coefficients b_j change sign, and as many modulo 2
-(Descartes' rule of signs in Bernstein form; Lane & Riesenfeld 1981, the variation-diminishing property of
-Bezier curves, The NURBS Book section 1.3). So an interval whose coefficients keep one sign holds no root,
-one whose coefficients change sign once holds exactly one (and its end values, b_0 and b_d, differ in sign),
-and any other is halved by de Casteljau's algorithm (The NURBS Book A1.5: both halves' coefficients are fixed
-linear maps of the whole's) until each piece is one or the other.
+A polynomial of degree d written in the Bernstein basis on an interval,
+sum_j b_j C(d, j) t^j (1 - t)^(d - j), has at most as many roots inside the interval as its
+coefficients b_j change sign, and as many modulo 2 (Descartes' rule of signs in Bernstein form;
+Lane & Riesenfeld 1981, the variation-diminishing property of Bezier curves, The NURBS Book
+section 1.3). So an interval whose coefficients keep one sign holds no root, one whose
+coefficients change sign once holds exactly one (and its end values, b_0 and b_d, differ in sign),
+and any other is halved by de Casteljau's algorithm (The NURBS Book A1.5: both halves'
+coefficients are fixed linear maps of the whole's) until each piece is one or the other.
 
-Unlike sign changes between samples, this cannot miss two roots that lie close together: a contact line that
-grazes a step edge, crossing it twice within a sliver, is cut at both crossings.
+Unlike sign changes between samples, this cannot miss two roots that lie close together: a contact
+line that grazes a step edge, crossing it twice within a sliver, is cut at both crossings.
 """
 from __future__ import annotations
 
