@@ -83,7 +83,6 @@ class SharpWetting:
         f is queried once: at the curve pieces' midpoints and on both sides of the edge pieces.
         """
         L = line[:, :2]
-        Cs = self.Bs @ L
         coef = (self.power @ L).reshape(-1, self.p + 1, 2)  # every span's power form (S, p + 1, 2)
         lo, hi = L.min(axis=0), L.max(axis=0)  # the control polygon's box holds the curve (convex hull)
         size = float(max(hi - lo))
@@ -120,7 +119,7 @@ class SharpWetting:
         if edges.empty:
             pieces = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
         else:
-            pieces = edge_pieces(edges, seg_cuts, circ_cuts, Cs, max(size, 1e-300))
+            pieces = edge_pieces(edges, seg_cuts, circ_cuts, lambda: self.Bs @ L, max(size, 1e-300))
         emid, left, xdy = pieces
         e = len(emid)
         values = np.asarray(f(*np.concatenate([C[:k], emid + left, emid - left]).T), float)

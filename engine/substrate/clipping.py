@@ -17,6 +17,7 @@ geometry: the edges in a box, their mutual cuts, and the pieces of the edge sum.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -233,7 +234,7 @@ def _sides(rows: np.ndarray, position: np.ndarray, flag: np.ndarray, cyclic: boo
     return side
 
 
-def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.ndarray,
+def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: Callable[[], np.ndarray],
                 scale: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The boundary pieces inside the curve, for the edge sum sum (f_left - f_right) * integral x dy:
     each piece's midpoint (k, 2), the offset to its left side (k, 2; 1e-9 of ``scale``, the base's
@@ -243,7 +244,8 @@ def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.nda
     angles, flag) where circles are cut (flat arrays, any order, repeats allowed). ``flag``: +1
     where the boundary enters the curve, -1 where it leaves it, 0 at a cut by another boundary.
     Inside or outside follows from the crossings (``_sides``); a boundary the curve does not cross
-    is tested at its pieces' midpoints against ``polygon``, a fine sampling of the curve.
+    is tested at its pieces' midpoints against ``polygon()``, a fine sampling of the curve (made
+    only then: most evaluations cross every boundary they list).
     """
     eps = 1e-9 * scale
     S, K = edges.segments, edges.circles
@@ -294,12 +296,12 @@ def edge_pieces(edges: Edges, seg_cuts: tuple, circ_cuts: tuple, polygon: np.nda
     return np.concatenate(mids), np.concatenate(lefts), np.concatenate(xdys)
 
 
-def _inside(side: np.ndarray, mid: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+def _inside(side: np.ndarray, mid: np.ndarray, polygon: Callable[[], np.ndarray]) -> np.ndarray:
     """Pieces inside the curve: by their side where known, else by an even-odd test of their midpoints."""
     inside = side > 0
     unknown = side == 0
     if np.any(unknown):
-        inside[unknown] = point_in_closed_curve(mid[unknown], polygon)
+        inside[unknown] = point_in_closed_curve(mid[unknown], polygon())
     return inside
 
 

@@ -39,7 +39,9 @@ class Angles:
 
 @dataclass(frozen=True)
 class Patch:
-    """Base of all patches: its angles; subclasses add the geometry."""
+    """Base of all patches: its angles; subclasses add the geometry. A ``sharp`` patch has one angle
+    of each kind all over it (the exact wetting integral and ``Wettability.angle`` rely on it); a
+    patch whose angle varies (``Raster``) overrides ``angle_field`` and is not sharp."""
     angles: Angles
     sharp = True
 
