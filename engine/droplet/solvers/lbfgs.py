@@ -4,8 +4,10 @@ H = gamma K^-1 + [S, gamma K^-1 Y] M [S, gamma K^-1 Y]^T (Byrd, Nocedal & Schnab
 Wright Eq. 7.24 with H0 = gamma K^-1), gamma = s.y / y.K^-1 y of the newest pair (N&W Eq. 7.20 in
 the K metric). Applying H to a few columns costs one factorised solve and products with the m
 stored pairs, no Python loop over them. K^-1 y of a new pair needs no solve of its own: y is a
-difference of gradients, and K^-1 of both gradients was computed when they were used. Across a
-resampling of the grid the pairs can be carried to the new unknowns (``carried``).
+difference of gradients, and K^-1 of both gradients was computed when they were used. The small
+Gram matrices S Y^T and Y K^-1 Y^T gain one row and column per pair instead of being formed anew
+(with 40 pairs on 32 x 32 the two products were most of an application). Across a resampling of
+the grid the pairs can be carried to the new unknowns (``carried``).
 """
 from __future__ import annotations
 
@@ -25,6 +27,7 @@ class MetricLBFGS:
     def __init__(self, memory: int):
         self.memory = int(memory)
         self._S = self._Y = self._KY = None  # (memory, ndof) ring buffers, oldest row first
+        self._STY = self._YKY = None  # (memory, memory): S_i . Y_j and Y_i . K^-1 Y_j of the stored pairs
         self._count = 0
         self._pending = None  # (s, y, lam, K^-1 [g, a] at the step's start) awaiting K^-1 y
         self._last = None
@@ -41,6 +44,7 @@ class MetricLBFGS:
         other = MetricLBFGS(self.memory)
         if self._S is not None:
             other._S, other._Y, other._KY = self._S.copy(), self._Y.copy(), self._KY.copy()
+            other._STY, other._YKY = self._STY.copy(), self._YKY.copy()
         other._count, other._pending, other._last = self._count, self._pending, self._last
         other._unit_scale = self._unit_scale
         return other
@@ -69,19 +73,27 @@ class MetricLBFGS:
         self._S[:k], self._Y[:k] = S[keep], Y[keep]
         if k:
             self._KY[:k] = metric.solve(np.ascontiguousarray(self._Y[:k].T)).T
+            self._STY[:k, :k] = self._S[:k] @ self._Y[:k].T
+            self._YKY[:k, :k] = self._Y[:k] @ self._KY[:k].T
         self._count = k
 
     def _append(self, s: np.ndarray, y: np.ndarray, Ky: np.ndarray) -> None:
         if self._S is None or self._S.shape[1] != s.size:
             self._S, self._Y, self._KY = (np.empty((self.memory, s.size)) for _ in range(3))
+            self._STY, self._YKY = np.empty((self.memory, self.memory)), np.empty((self.memory, self.memory))
             self._count = 0
         if self._count == self.memory:  # drop the oldest pair
             for B in (self._S, self._Y, self._KY):
                 B[:-1] = B[1:]
+            for G in (self._STY, self._YKY):
+                G[:-1, :-1] = G[1:, 1:]
             self._count -= 1
         k = self._count
         self._unit_scale = False
         self._S[k], self._Y[k], self._KY[k] = s, y, Ky
+        S, Y, KY = self._S[:k + 1], self._Y[:k + 1], self._KY[:k + 1]
+        self._STY[k, :k + 1], self._STY[:k, k] = Y @ s, S[:k] @ y
+        self._YKY[k, :k + 1], self._YKY[:k, k] = KY @ y, Y[:k] @ Ky
         self._count += 1
 
     def apply(self, metric, G: np.ndarray) -> np.ndarray:
@@ -96,9 +108,9 @@ class MetricLBFGS:
         if m == 0:
             return KG
         S, Y, KY = self._S[:m], self._Y[:m], self._KY[:m]  # rows are the pairs
-        gamma = 1.0 if self._unit_scale else float(S[-1] @ Y[-1]) / float(Y[-1] @ KY[-1])
-        STY = S @ Y.T  # its upper triangle is R; LAPACK's triangular solves read only that
-        middle = gamma * (Y @ KY.T)
+        STY = self._STY[:m, :m]  # its upper triangle is R; LAPACK's triangular solves read only that
+        gamma = 1.0 if self._unit_scale else float(STY[-1, -1]) / float(self._YKY[m - 1, m - 1])
+        middle = gamma * self._YKY[:m, :m]
         middle.flat[::m + 1] += STY.flat[::m + 1]
         RinvSG = _upper_solve(STY, S @ G)
         top = _upper_solve(STY, middle @ RinvSG - gamma * (KY @ G), transposed=True)
