@@ -46,8 +46,9 @@ def test_profile_and_mesh_of_a_relaxed_pinned_cap(tmp_path):
     assert list(rows[0]) == ["s", "x", "y", "z", "r", "mean_curvature"] and len(rows) == 201
     r = np.array([float(row["r"]) for row in rows])
     z = np.array([float(row["z"]) for row in rows])
-    # the pinned line is a spline through 16 points of the circle: 4e-4 off it between them (here)
-    assert r[0] == 0 and abs(z[0] - h) < 1e-4 * h and abs(r[-1] - 1) < 1e-3 and z[-1] == 0
+    # the pinned line is a spline through 16 points of the circle: 4e-4 off it between them (here);
+    # the first point is the apex to rounding (the v basis sums to one only to rounding), the last on z = 0
+    assert r[0] < 1e-15 and abs(z[0] - h) < 1e-4 * h and abs(r[-1] - 1) < 1e-3 and z[-1] == 0
     assert np.abs(np.hypot(r, z - (h - R)) - R).max() < 1e-3 * R  # on the sphere
     x, y = (float(rows[-1][c]) - float(rows[0][c]) for c in "xy")  # the azimuth about the apex
     assert abs(math.degrees(math.atan2(y, x)) - 30) < 1e-6
