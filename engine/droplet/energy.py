@@ -375,6 +375,17 @@ class EnergyModel:
         index = np.ravel_multi_index((np.full(nv, nu - 1), np.arange(nv)), (nu, nv))
         return -total, base_area, [(index, B, wf, None, T, True)]
 
+    def crossing_stiffness(self, P: np.ndarray, physics: Physics) -> tuple[np.ndarray, ...] | None:
+        """``SharpWetting.crossing_stiffness`` of the free contact row of P (a polar grid on a sharp
+        pattern), else None."""
+        if not self._sharp_pattern(physics) or physics.pinned:
+            return None
+        if self._sharp_model is None:
+            self._sharp_model = SharpWetting(self._lofter)
+        nu, nv = self.shape
+        line = P.reshape(nu, nv, 3)[-1]
+        return self._sharp_model.crossing_stiffness(line, physics.substrate.wettability.patches, physics.cos_theta)
+
     def _wetting_gradient(self, P: np.ndarray, curves: list, physics: Physics) -> np.ndarray:
         """d/dP_l of -integral over the base of f = -closed integral f(C) N_l (y', -x') dv, f = cos theta_Y
         (on a plane times its constant metric; a curved substrate's folds f into a sharp pattern's

@@ -82,23 +82,14 @@ class SharpWetting:
         ``line``: the contact row of control points (nv, 3); ``f(x, y)``: cos(theta), vectorised.
         f is queried once: at the curve pieces' midpoints and on both sides of the edge pieces.
         """
-        L = line[:, :2]
-        coef = (self.power @ L).reshape(-1, self.p + 1, 2)  # every span's power form (S, p + 1, 2)
-        lo, hi = L.min(axis=0), L.max(axis=0)  # the control polygon's box holds the curve (convex hull)
-        size = float(max(hi - lo))
-        edges, (seg_mutual, circ_mutual) = self._edges(patches, lo, hi, size)
-        cuts_v = []
+        L, coef, size, edges, (seg_mutual, circ_mutual), found = self._curve_crossings(line, patches)
+        cuts_v = [v for v, *_ in found.values()]
         seg_cuts = seg_mutual + (np.zeros(len(seg_mutual[0])),)  # mutual cuts: the sides do not change
         circ_cuts = circ_mutual + (np.zeros(len(circ_mutual[0])),)
-        if len(edges.segments):
-            v, which, t, entering = self._crossings(coef, edges, "segment", size)
-            ok = (t >= 0.0) & (t <= 1.0)
-            seg_cuts = tuple(np.concatenate([m, c[ok]]) for m, c in zip(seg_cuts, (which, t, entering)))
-            cuts_v.append(v[ok])
-        if len(edges.circles):
-            v, which, phi, entering = self._crossings(coef, edges, "circle", size)
-            circ_cuts = tuple(np.concatenate([m, c]) for m, c in zip(circ_cuts, (which, phi, entering)))
-            cuts_v.append(v)
+        if "segment" in found:
+            seg_cuts = tuple(np.concatenate([m, c]) for m, c in zip(seg_cuts, found["segment"][1:]))
+        if "circle" in found:
+            circ_cuts = tuple(np.concatenate([m, c]) for m, c in zip(circ_cuts, found["circle"][1:]))
         ends = np.unique(np.concatenate([self.breaks] + cuts_v)) if cuts_v else self.breaks
         a, b = ends[:-1], ends[1:]
         keep = b - a > 1e-15 * (self.hi - self.lo)
@@ -132,6 +123,66 @@ class SharpWetting:
         if e:
             total += float(np.sum((values[k:k + e] - values[k + e:]) * xdy))
         return total, (B, wf, T)
+
+    def crossing_stiffness(self, line: np.ndarray, patches: tuple, f,
+                           cap: float = 100.0) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """The stiff part of the wetting energy's Hessian where the contact curve crosses an edge
+        at a small angle: (N (c, nv) the basis at the crossings, n (c, 2) the edges' unit normals,
+        sigma (c,)), so that sum_c sigma_c (N_c n_c^T)(N_c n_c^T)^T approximates it on the line's
+        control points (in the plane). None without crossings.
+
+        Moving control point k moves a crossing along the curve by -N_k (n . dP_k) / (n . C'), and
+        the integrand's jump there, f(-n) - f(+n), turns that into a second derivative of size
+        (f(-n) - f(+n)) (nu . n) / |sin alpha| (nu the curve's outward normal, alpha its angle to
+        the edge): large where the line runs along an edge, weaving across it. Only the positive
+        part of the symmetric term is kept; 1 / |sin alpha| is capped at ``cap``.
+        """
+        L, _, size, edges, _, found = self._curve_crossings(line, patches)
+        vs, normals = [], []
+        if "segment" in found:
+            v, which = found["segment"][:2]
+            d = edges.segments[which, 2:] - edges.segments[which, :2]
+            vs.append(v)
+            normals.append(np.stack([-d[:, 1], d[:, 0]], axis=1) / np.hypot(d[:, 0], d[:, 1])[:, None])
+        if "circle" in found:
+            v, _, phi, _ = found["circle"]
+            vs.append(v)
+            normals.append(np.stack([np.cos(phi), np.sin(phi)], axis=1))
+        v = np.concatenate(vs) if vs else np.zeros(0)
+        if not len(v):
+            return None
+        n = np.concatenate(normals)
+        B = self._basis(v, 1)
+        C, T = B[0] @ L, B[1] @ L
+        speed = np.maximum(np.hypot(T[:, 0], T[:, 1]), 1e-300)
+        out = np.stack([T[:, 1], -T[:, 0]], axis=1) / speed[:, None]
+        sin = np.abs(np.einsum("ck,ck->c", n, T)) / speed
+        eps = 1e-9 * max(size, 1e-300)
+        values = np.asarray(f(*np.concatenate([C - eps * n, C + eps * n]).T), float)
+        jump = values[:len(v)] - values[len(v):]
+        sigma = jump * np.einsum("ck,ck->c", out, n) / np.maximum(sin, 1.0 / cap)
+        keep = sigma > 0
+        if not keep.any():
+            return None
+        return B[0][keep], n[keep], sigma[keep]
+
+    def _curve_crossings(self, line: np.ndarray, patches: tuple):
+        """(L (nv, 2), the spans' power forms (S, p + 1, 2), the base's size, the edges near it, their
+        mutual cuts, {"segment"/"circle": (v, which, t or angle, entering)}): where the contact
+        curve crosses the edges (``_crossings``; a segment's crossings within it only)."""
+        L = line[:, :2]
+        coef = (self.power @ L).reshape(-1, self.p + 1, 2)  # every span's power form (S, p + 1, 2)
+        lo, hi = L.min(axis=0), L.max(axis=0)  # the control polygon's box holds the curve (convex hull)
+        size = float(max(hi - lo))
+        edges, mutual = self._edges(patches, lo, hi, size)
+        found = {}
+        if len(edges.segments):
+            v, which, t, entering = self._crossings(coef, edges, "segment", size)
+            ok = (t >= 0.0) & (t <= 1.0)
+            found["segment"] = (v[ok], which[ok], t[ok], entering[ok])
+        if len(edges.circles):
+            found["circle"] = self._crossings(coef, edges, "circle", size)
+        return L, coef, size, edges, mutual, found
 
     def _edges(self, patches: tuple, lo: np.ndarray, hi: np.ndarray, size: float):
         """The edges near the base and their mutual cuts, kept while the base stays inside the box

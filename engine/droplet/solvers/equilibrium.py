@@ -4,8 +4,10 @@ Unknowns: one scalar per control point along a frozen direction (``dofs.NormalDo
 
 1. takes the exact gradients g = dE/dw and a = dV/dw;
 2. builds the L-BFGS direction with the Sobolev metric K as its initial Hessian
-   (``preconditioner.sobolev_metric``, factorised once and reused), projected so that it is
-   tangent to the volume constraint: p = -H (g - lambda a), lambda = a.Hg / a.Ha (the pressure);
+   (``preconditioner.sobolev_metric``, factorised once and reused; on a sharp pattern plus the
+   wetting term's stiffness where the contact line runs along an edge, ``_StiffenedMetric``, until
+   the plain metric decides convergence), projected so that it is tangent to the volume
+   constraint: p = -H (g - lambda a), lambda = a.Hg / a.Ha (the pressure);
 3. moves along p and restores the volume exactly along a fixed transversal direction: V is a
    cubic polynomial of the control points, so the restoring offset is the root of a cubic whose
    part from that direction alone is computed once per re-base;
@@ -51,6 +53,8 @@ _CARRY_RESIDUAL = 1e-2   # above this residual a resampling on a patterned subst
                          # ran onto the edge). A uniform substrate always restarts: a bumpy start's free cap
                          # then converged on a grid further off target (quality 0.011 instead of 0.003) with
                          # the contact line's curvature 6x less accurate than the middle's
+_STIFFEN_CROSSINGS = True  # the metric takes the wetting term's stiffness where the line runs along a sharp
+                           # edge (``_StiffenedMetric``) until converged; False: the plain metric throughout
 _METRIC_AGE = 3          # resamples a factorised metric may serve before it is rebuilt
 _QUALITY_MOTION = 0.01    # the grid quality is measured again once a control point moved this many spacings
 _AREA_GRADIENT_POINTS = 1024  # control points from which the area rule's volume gradient is used ...
@@ -96,6 +100,8 @@ class EquilibriumSolver(Stepper):
         self._final_resamples = 0
         self._metric_age = 0
         self.metric: Metric | None = None
+        self._stiffen = _STIFFEN_CROSSINGS
+        self._stiffened = False  # whether self.metric holds crossing terms (``_crossing_stiffness``)
         self._assembler: MetricAssembler | None = None
         self.model: EnergyModel | None = None
         if (caches_from is not None and caches_from.state.lofter is droplet.lofter
@@ -164,7 +170,11 @@ class EquilibriumSolver(Stepper):
         if metric:
             if self._assembler is None or not self._assembler.fits(self.state, self.dofs):
                 self._assembler = MetricAssembler(self.state, self.dofs)
-            self.metric = Metric(self._assembler.assemble(*world_metric_view(self.state, self.dofs)))
+            self._plain = self.metric = Metric(self._assembler.assemble(*world_metric_view(self.state, self.dofs)))
+            stiff = self._crossing_stiffness() if self._stiffen else None
+            self._stiffened = stiff is not None
+            if stiff is not None:
+                self.metric = _StiffenedMetric(self.metric, *stiff)
             if self._free is not None:
                 self.metric = _MaskedMetric(self.metric, self._free)
             self._metric_age = 0
@@ -191,6 +201,30 @@ class EquilibriumSolver(Stepper):
         self.D = self.dofs.displacement(self.h, self.P.shape)
         self.volume_D = self.model.volume_along(self.D)
         self.rebases += 1
+
+    def _crossing_stiffness(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(B (ndof, c), sigma (c,)): the wetting Hessian's stiff rank-one terms where the contact
+        curve crosses a sharp edge at a small angle (``EnergyModel.crossing_stiffness``), on the
+        contact points' unknowns (their directions lie in the substrate's plane); None without."""
+        terms = self.model.crossing_stiffness(self.P, self.state.physics)
+        if terms is None:
+            return None
+        N, n, sigma = terms
+        unknowns = self.dofs.unknowns[-1, :, 0]
+        d = self.dofs.directions[-1, :, :2]
+        moving = unknowns >= 0
+        B = np.zeros((self.dofs.size, len(sigma)))
+        B[unknowns[moving]] = (N * (n @ d.T))[:, moving].T
+        return B, sigma
+
+    def _unstiffen(self) -> None:
+        """Continue in the plain metric: the stiffened one discounts the gradient along the stiff
+        directions by their stiffness, which holds only near the crossings' present places (a bulge
+        grazing an edge is stiff only until it retracts), so a stop it finds is checked without it.
+        The quasi-Newton pairs stay (their K^-1 y recomputed)."""
+        self._stiffen = self._stiffened = False
+        self.metric = self._plain if self._free is None else _MaskedMetric(self._plain, self._free)
+        self.lbfgs.carried(lambda rows: rows, self.metric)
 
     def carry_memory(self, memory: MetricLBFGS, shift: PointShift) -> None:
         """Start from another solver's quasi-Newton pairs, carried across a resampling (``shift``)
@@ -250,7 +284,9 @@ class EquilibriumSolver(Stepper):
     def _advance(self) -> float:
         residual, status = self._iterate()
         physics = self.state.physics
-        if status in ("converged", "rounding"):
+        if self._stiffened and status in ("converged", "rounding", "stuck"):
+            self._unstiffen()  # convergence is decided in the plain metric
+        elif status in ("converged", "rounding"):
             if grid_quality(self.state) > _FINAL_QUALITY and self._final_resamples < _FINAL_RESAMPLES:
                 self._final_resamples += 1  # converged on a drifted grid: try a redistributed one
                 if not self._try_resample(carry_memory=False):
@@ -488,6 +524,27 @@ class EquilibriumSolver(Stepper):
         if cached is None or cached[0] is not self.P or cached[1] is not topography:
             self._angles = cached = (self.P, topography, self.model.contact_angles(self.P, topography))
         return cached[2]
+
+
+class _StiffenedMetric:
+    """The metric plus the wetting term's stiff rank-one terms, K + B diag(sigma) B^T (B (ndof, c),
+    sigma > 0), solved through K's factorisation by the Sherman-Morrison-Woodbury identity:
+    (K + B S B^T)^-1 x = K^-1 x - W B^T K^-1 x, W = Z (S^-1 + B^T Z)^-1, Z = K^-1 B (c solves, once).
+
+    Where the contact line runs along a step edge, weaving across it, each crossing at a small
+    angle alpha is as stiff as 1 / sin(alpha) (``SharpWetting.crossing_stiffness``); the Sobolev
+    metric does not see it, and the quasi-Newton pairs learnt it one direction per step: the slow
+    tail of a line resting on stripes' edges (121 steps on the bench's case, 80 with these terms).
+    """
+
+    def __init__(self, metric: Metric, B: np.ndarray, sigma: np.ndarray):
+        self.metric, self._B = metric, B
+        Z = metric.solve(np.ascontiguousarray(B))
+        self._W = Z @ np.linalg.inv(np.diag(1.0 / sigma) + B.T @ Z)
+
+    def solve(self, g: np.ndarray) -> np.ndarray:
+        y = self.metric.solve(g)
+        return y - self._W @ (self._B.T @ y)
 
 
 class _MaskedMetric:
