@@ -2,7 +2,8 @@
 
 1. Whole relaxations on 32 x 32 (solver construction included): a drop on a wettable disk
    (60 deg in 120 deg) in each regime (inside, pinned on the edge, outside), a drop on stripes,
-   and the uniform free line of the same volume as the peer. Goal: under 1 s.
+   and the uniform free line of the same volume as the peer. Goal: under 1 s. The stripes once
+   more with the plain metric throughout (no crossing stiffness, ``_STIFFEN_CROSSINGS``).
 2. A 20-volume hysteresis protocol (theta_A = 100, theta_R = 50, inflate then deflate) on 16 x 16
    and 32 x 32. Goal: under 10 s.
 3. One solver step on 64 x 64 with the line crossing a disk's edge against the same step on a
@@ -35,16 +36,21 @@ def _stripes():
 def relaxations(grid: int = 32) -> list[list]:
     from engine.droplet import spherical_cap
     from engine.droplet.protocol import make_relaxation
+    from engine.droplet.solvers import equilibrium
     rows = []
     for name, substrate, V in (("uniform 90 deg (peer)", None, 3.0), ("disk, inside", _disk(), 0.5),
                                ("disk, on the edge", _disk(), 3.0), ("disk, outside", _disk(), 8.0),
-                               ("stripes", _stripes(), 1.0)):
+                               ("stripes", _stripes(), 1.0), ("stripes, plain metric", _stripes(), 1.0)):
         drop = spherical_cap(grid, volume=V, contact_angle=90.0, contact_line="free", young_angle=90.0)
         if substrate is not None:
             drop = drop.with_physics(substrate=substrate)
-        t = time.perf_counter()
-        solver = make_relaxation(drop).run()
-        wall = time.perf_counter() - t
+        stiffen, equilibrium._STIFFEN_CROSSINGS = equilibrium._STIFFEN_CROSSINGS, "plain" not in name
+        try:
+            t = time.perf_counter()
+            solver = make_relaxation(drop).run()
+            wall = time.perf_counter() - t
+        finally:
+            equilibrium._STIFFEN_CROSSINGS = stiffen
         d = solver.diagnostics
         rows.append([name, f"{V:g}", solver.steps, f"{wall * 1e3:.0f}", "yes" if solver.converged else "no",
                      f"{d.contact_angle_deg['mean']:.3f}", f"{d.base_radius['mean']:.5f}"])
