@@ -384,7 +384,8 @@ class EnergyModel:
             self._sharp_model = SharpWetting(self._lofter)
         nu, nv = self.shape
         line = P.reshape(nu, nv, 3)[-1]
-        return self._sharp_model.crossing_stiffness(line, physics.substrate.wettability.patches, physics.cos_theta)
+        patches = physics.substrate.wettability.patches
+        return self._sharp_model.crossing_stiffness(line, patches, physics.cos_theta)
 
     def _wetting_gradient(self, P: np.ndarray, curves: list, physics: Physics) -> np.ndarray:
         """d/dP_l of -integral over the base of f = -closed integral f(C) N_l (y', -x') dv, f = cos theta_Y

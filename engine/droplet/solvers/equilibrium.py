@@ -100,6 +100,7 @@ class EquilibriumSolver(Stepper):
         self._final_resamples = 0
         self._metric_age = 0
         self.metric: Metric | None = None
+        self._plain: Metric | None = None  # the factorised metric without the crossing terms
         self._stiffen = _STIFFEN_CROSSINGS
         self._stiffened = False  # whether self.metric holds crossing terms (``_crossing_stiffness``)
         self._assembler: MetricAssembler | None = None
@@ -170,7 +171,8 @@ class EquilibriumSolver(Stepper):
         if metric:
             if self._assembler is None or not self._assembler.fits(self.state, self.dofs):
                 self._assembler = MetricAssembler(self.state, self.dofs)
-            self._plain = self.metric = Metric(self._assembler.assemble(*world_metric_view(self.state, self.dofs)))
+            self._plain = Metric(self._assembler.assemble(*world_metric_view(self.state, self.dofs)))
+            self.metric = self._plain
             stiff = self._crossing_stiffness() if self._stiffen else None
             self._stiffened = stiff is not None
             if stiff is not None:
@@ -534,7 +536,8 @@ class _StiffenedMetric:
     Where the contact line runs along a step edge, weaving across it, each crossing at a small
     angle alpha is as stiff as 1 / sin(alpha) (``SharpWetting.crossing_stiffness``); the Sobolev
     metric does not see it, and the quasi-Newton pairs learnt it one direction per step: the slow
-    tail of a line resting on stripes' edges (121 steps on the bench's case, 80 with these terms).
+    tail of a line resting on stripes' edges (the bench's case: 121 steps with the plain metric,
+    81 with these terms).
     """
 
     def __init__(self, metric: Metric, B: np.ndarray, sigma: np.ndarray):
