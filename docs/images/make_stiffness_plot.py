@@ -28,11 +28,11 @@ STRIPES = {"young_angle": 110, "patches": [{"shape": "stripes", "width": 0.6, "p
 def relax(stiffen: bool):
     drop = spherical_cap(32, volume=1.0, contact_angle=90.0, contact_line="free",
                          young_angle=90.0).with_physics(substrate=substrate_from_dict(STRIPES))
-    equilibrium._STIFFEN_CROSSINGS = stiffen
+    saved, equilibrium._STIFFEN_CROSSINGS = equilibrium._STIFFEN_CROSSINGS, stiffen
     try:
         return make_relaxation(drop).run()
     finally:
-        equilibrium._STIFFEN_CROSSINGS = True
+        equilibrium._STIFFEN_CROSSINGS = saved
 
 
 def contact_curve(solver, samples: int = 4000) -> np.ndarray:
